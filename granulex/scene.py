@@ -49,7 +49,7 @@ FLOW_KEYS = ("mean_volume_fraction", "knudsen_number", "body_force", "froude_num
 MIXTURE_CLOSURE_KEYS = ("mixture_theory", "mixture_diffusion_terms")
 MIXTURE_DEFAULTS = {"mixture_theory": "jenkins_mancini", "mixture_diffusion_terms": 1}
 MIXTURE_MODEL = "binary_mixture_1d"
-SOLVER_KEYS = ("points", "tolerance", "max_iterations", "rtol", "model")
+SOLVER_KEYS = ("points", "tolerance", "max_iterations", "rtol", "model", "continuation")
 
 
 def require(table: dict, key: str, prefix: str):
@@ -91,6 +91,7 @@ class SolverOptions:
     max_iterations: int = 60
     rtol: float | None = None
     model: str = "fully_developed_1d"
+    continuation: str = "auto"  # or "stokes": follow the gas scene's branch from St' = 100 (granulex.solver)
 
 
 @define(frozen=True)
@@ -353,6 +354,12 @@ def _solver_from_table(t: dict) -> SolverOptions:
     if "model" in t:
         kw["model"] = t["model"]
         registry.resolve("granulex.models", t["model"], field="solver.model")
+    if "continuation" in t:
+        from .solver import CONTINUATIONS
+
+        if t["continuation"] not in CONTINUATIONS:
+            raise SceneError("solver.continuation", t["continuation"], f"one of {', '.join(map(repr, CONTINUATIONS))}")
+        kw["continuation"] = t["continuation"]
     return evolve(opts, **kw)
 
 

@@ -126,13 +126,26 @@ def _best_hint(model, *iterates) -> str:
     return specific[0] if specific else (hints[0] if hints else FALLBACK_HINT)
 
 
-EASY = {"Fr": 0.0, "nu_bar": (0.05, 0.35), "e_eff": 0.9, "H": 10.0}
+EASY = {"Fr": 0.0, "nu_bar": (0.05, 0.35), "e_eff": 0.9, "H": 10.0, "St_prime": 100.0}
+CONTINUATIONS = ("auto", "stokes")  # values of solver.continuation
+RECIPROCAL = ("St",)  # parameters continued in their reciprocal (µ_g and ρ_g ∝ 1/St at fixed Re)
 
 
-def _easy_problem_parameters(problem: Problem) -> dict:
+def _easy_problem_parameters(problem: Problem, mode: str = "auto") -> dict:
     """Values of the parameters that make a scene hard, moved to where Newton converges
     from the default guess: no body force (unless it is the only drive), moderate loading,
-    weak dissipation, narrow gap."""
+    weak dissipation, narrow gap.
+
+    ``mode = "stokes"`` (gas scenes) moves the Stokes number alone, to St' = 100 (4.25),
+    where the gas terms are O(1/St') and Newton reaches the dry-like solution; the rest of
+    the scene is kept, so that the continuation follows the branch connected to St → ∞."""
+    if mode == "stokes":
+        if not problem.has_gas:
+            raise SceneError("solver.continuation", mode, "a scene with a [gas] table (continuation in the Stokes "
+                                                          "number), or 'auto'")
+        return {"St": max(problem.St, EASY["St_prime"] * problem.Y_prime / problem.H)}
+    if mode != "auto":
+        raise SceneError("solver.continuation", mode, f"one of {', '.join(map(repr, CONTINUATIONS))}")
     lo, hi = EASY["nu_bar"]
     a, b = problem.wall_speeds
     driven_by_walls = a != b
@@ -145,32 +158,48 @@ def _easy_problem_parameters(problem: Problem) -> dict:
     return easy
 
 
-def _blend(easy, target, lam):
+def _blend(easy, target, lam, reciprocal: bool = False):
     if isinstance(easy, tuple):
         return tuple(e + lam * (t - e) for e, t in zip(easy, target))
+    if reciprocal:  # linear in 1/p: for St, the gas viscosity and density scale together
+        return 1.0 / (1.0 / easy + lam * (1.0 / target - 1.0 / easy))
     return easy + lam * (target - easy)
 
 
-def _continuation(problem: Problem, model_cls, grid, tol: float, max_iter: int, path: list):
+def _continuation(problem: Problem, model_cls, grid, tol: float, max_iter: int, path: list, mode: str = "auto"):
     """Natural-parameter continuation from an easy problem to the scene, λ: 0 → 1, with
-    step control (grow after success, halve after failure); records the path it took."""
-    easy = _easy_problem_parameters(problem)
+    step control (grow after success, halve after failure); records the path it took.
+
+    ``mode`` selects the easy problem (:func:`_easy_problem_parameters`). With "stokes" the
+    start, St' = 100, is solved as any scene (Newton, restarts, pseudo-transient, "auto"
+    continuation), and λ scales µ_g and ρ_g together (Re, ε_m fixed) down to the scene's."""
+    easy = _easy_problem_parameters(problem, mode)
     target = {k: getattr(problem, k) for k in easy}
     moving = {k for k in easy if easy[k] != target[k]}
-    if not moving:
+    if not moving and mode == "auto":
         raise ConvergenceError("no easier problem to continue from", [], "")
 
     def at(lam):
-        return model_cls(problem.with_(**{k: _blend(easy[k], target[k], lam) for k in moving}), *grid)
+        return model_cls(problem.with_(**{k: _blend(easy[k], target[k], lam, k in RECIPROCAL) for k in moving}),
+                         *grid)
 
     def record(lam, pb, hist):
-        path.append({"lambda": lam, **{k: getattr(pb, k) for k in sorted(moving)}, "iterations": len(hist) - 1})
+        entry = {"lambda": lam, **{k: getattr(pb, k) for k in sorted(moving)}}
+        if "St" in moving:
+            entry["St_prime"] = pb.St_prime  # the group of Figs. 4.3-4.7, (4.25)
+        path.append({**entry, "iterations": len(hist) - 1})
 
     model = at(0.0)
-    try:
-        z, hist = newton(model, model.initial_guess(), tol, max_iter)
-    except ConvergenceError:
-        z, hist = pseudo_transient(model, model.initial_guess(), tol)
+    if mode == "auto":
+        try:
+            z, hist = newton(model, model.initial_guess(), tol, max_iter)
+        except ConvergenceError:
+            z, hist = pseudo_transient(model, model.initial_guess(), tol)
+    else:
+        model, z, hist, start_path = solve_problem(model.problem, grid, tol, max_iter, model_cls=model_cls)
+        path.extend(start_path)
+        if not moving:
+            return z, hist
     record(0.0, model.problem, hist)
     lam, step, previous = 0.0, 0.25, None
     for _ in range(CONTINUATION_MAX_STEPS):
@@ -180,6 +209,9 @@ def _continuation(problem: Problem, model_cls, grid, tol: float, max_iter: int, 
         trial_model = at(trial_lam)
         try:
             z_new, hist = newton(trial_model, z, tol, max_iter)
+            if _jump(trial_model, z_new, z) > CONTINUATION_MAX_JUMP:
+                # converged far from the last state: Newton left the branch (or it bends sharply)
+                raise ConvergenceError("the continuation step jumped", hist)
         except ConvergenceError as err:
             step *= 0.5
             if step < 1e-3:
@@ -202,7 +234,16 @@ def _continuation(problem: Problem, model_cls, grid, tol: float, max_iter: int, 
 
 ARCLENGTH_MAX_STEPS = 30
 CORRECTOR_ITERATIONS = 12
-CONTINUATION_MAX_STEPS = 40
+CONTINUATION_MAX_STEPS = 60
+CONTINUATION_MAX_JUMP = 1.0  # largest change of ln T or ln P accepted in one continuation step
+
+
+def _jump(model, z_new, z_old) -> float:
+    """The largest change of ln T or ln P between two states: a step that moves a state by
+    more than CONTINUATION_MAX_JUMP is not trusted to stay on the branch (Newton from a warm
+    start converges to whichever steady state attracts it, e.g. another branch past the end
+    of this one)."""
+    return float(np.max(np.abs((z_new - z_old)[model.log_unknowns])))
 
 
 def _arclength(at, first, second, tol: float, max_iter: int, path: list, record):
@@ -248,7 +289,7 @@ def _arclength(at, first, second, tol: float, max_iter: int, path: list, record)
             biggest = np.max(np.abs(step_z[model.log_unknowns]))
             damp = min(1.0, MAX_LOG_STEP / biggest) if biggest > 0 else 1.0
             z, lam = z + damp * step_z, lam + damp * dlam
-        if not ok:
+        if not ok or _jump(model, z, z1) > CONTINUATION_MAX_JUMP:
             ds *= 0.5
             if ds < 1e-6:
                 break
@@ -273,8 +314,8 @@ def _arclength(at, first, second, tol: float, max_iter: int, path: list, record)
                 "scene: no steady state on this branch beyond the fold")
         raise ConvergenceError("the solution branch folds before reaching the scene", history or [float("nan")],
                                hint, last_iterate=z1)
-    raise ConvergenceError("arclength continuation did not reach the scene", history or [float("nan")], "",
-                           last_iterate=z1)
+    raise ConvergenceError("arclength continuation did not reach the scene", history or [float("nan")],
+                           _diagnose(at(l1), z1), last_iterate=z1)
 
 
 def _describe_lambda(path, lam) -> str:
@@ -311,17 +352,32 @@ def _newton_with_restarts(model, z0, tol, max_iter, default_guess: bool, path: l
         raise first
 
 
-def solve_problem(problem: Problem, n, tol: float = 1e-10, max_iter: int = 60, guess=None, model_cls=Model):
+def solve_problem(problem: Problem, n, tol: float = 1e-10, max_iter: int = 60, guess=None, model_cls=Model,
+                  continuation: str = "auto"):
     """Solve on one grid (``n`` intervals, or a grid tuple for ``model_cls``); continuation
     is tried automatically when a direct solve fails.
 
-    ``guess`` is (z, model) of a solution on another grid. Returns (model, z, residual
-    history, continuation path).
+    ``guess`` is (z, model) of a solution on another grid. ``continuation = "stokes"``
+    (without a guess) reaches a gas scene by continuation in the Stokes number from
+    St' = 100 instead of Newton from the default guess: the solution is then the one on the
+    branch connected to St → ∞. Returns (model, z, residual history, continuation path).
     """
     grid = tuple(np.atleast_1d(n).tolist())
     model = model_cls(problem, *grid)
-    z0 = model.initial_guess() if guess is None else model.interpolate(*guess)
     path: list = []
+    _easy_problem_parameters(problem, continuation)  # a SceneError for an unknown mode, or "stokes" without gas
+    if continuation == "stokes" and guess is None:
+        try:
+            z, hist = _continuation(problem, model_cls, grid, tol, max_iter, path, mode="stokes")
+        except ConvergenceError as err:
+            reached = [p["St_prime"] for p in path if "St_prime" in p]
+            end = f"; the last steady state on it is at St' = {min(reached):.4g}" if reached else ""
+            raise ConvergenceError(f"the branch connected to St' → ∞ does not reach St' = {problem.St_prime:.4g}"
+                                   f"{end}", err.residual_history, err.hint or _diagnose(model, err.last_iterate),
+                                   err.last_iterate) from None
+        _check_physical(model, z, hist)
+        return model, z, hist, path
+    z0 = model.initial_guess() if guess is None else model.interpolate(*guess)
     try:
         z, hist = _newton_with_restarts(model, z0, tol, max_iter, guess is None, path)
     except ConvergenceError as direct:
@@ -389,14 +445,17 @@ def model_class(name: str):
 
 
 def solve(scene_or_problem, n: int | None = None, rtol: float | None = None, tol: float | None = None,
-          model: str | None = None, grid: tuple | None = None):
+          model: str | None = None, grid: tuple | None = None, continuation: str | None = None):
     """Solve a scene (or a dimensionless :class:`Problem`); returns a :class:`Solution`.
 
     ``n`` grid intervals across the channel (default: the scene's ``solver.points``);
     ``model`` the discrete model by name (default: the scene's ``solver.model``,
     "fully_developed_1d"); ``grid`` the full grid of intervals, e.g. (n_y, n_z), instead of
     the model's default for ``n``. With ``rtol`` the grid is doubled until the Richardson
-    estimate of the error of u/U, √T/U and ν is below rtol.
+    estimate of the error of u/U, √T/U and ν is below rtol. ``continuation`` (default: the
+    scene's ``solver.continuation``, "auto") = "stokes" selects, in a gas scene, the solution
+    branch connected to St → ∞ (:func:`solve_problem`); it is applied on the coarse grid,
+    whose solution starts the finer ones.
     """
     from .solution import Solution  # solution imports solver helpers
 
@@ -411,13 +470,15 @@ def solve(scene_or_problem, n: int | None = None, rtol: float | None = None, tol
     rtol = rtol if rtol is not None else (options.rtol if options else None)
     tol = tol or (options.tolerance if options else 1e-10)
     max_iter = options.max_iterations if options else 60
+    continuation = continuation or (getattr(options, "continuation", "auto") if options else "auto")
     _require_energy_sink(problem)
     cls = model_class(model or (options.model if options else "fully_developed_1d"))
     grid = tuple(grid) if grid is not None else cls.default_grid(n, problem)
     if any(g % 2 for g in grid):
         raise GranulexError(f"grid = {grid}: expected even numbers of intervals (Richardson uses half of each)")
 
-    coarse = solve_problem(problem, tuple(g // 2 for g in grid), tol, max_iter, model_cls=cls)
+    coarse = solve_problem(problem, tuple(g // 2 for g in grid), tol, max_iter, model_cls=cls,
+                           continuation=continuation)
     iterations = len(coarse[2]) - 1
     while True:
         fine = solve_problem(problem, grid, tol, max_iter, guess=(coarse[1], coarse[0]), model_cls=cls)

@@ -7,7 +7,7 @@ import pytest
 
 import granulex
 from granulex import effects, registry
-from granulex.errors import SceneError, UnknownNameError
+from granulex.errors import ConvergenceError, SceneError, UnknownNameError
 from granulex.gas import ClosureValidityWarning
 from granulex.model import problem_from_scene
 from granulex.solver import solve_problem
@@ -121,44 +121,78 @@ def test_identical_walls_without_pressure_gradient():
     assert b["gas_stress_production"] > 0 and b["viscous_dissipation"] < 0
 
 
-def _sweep(key, values):
-    base = example_dict("gas_fig4_3_st100")  # St' = 100, Re' = 0.1
+def _scene(key, v, continuation="auto"):
+    """gas_fig4_3_st100 (St' = 100, Re' = 0.1) with St' or Re' set to v."""
+    base = example_dict("gas_fig4_3_st100")
     rho_s = 5418.38
-    out = []
-    for v in values:
-        d = example_dict("gas_fig4_3_st100")
-        if key == "St_prime":  # St' ∝ ρ_s at fixed Re'
-            d["particles"]["density"] = f"{rho_s * v / 100.0} kg/m^3"
-        else:  # Re' ∝ U at fixed ε_m; ρ_s ∝ 1/U keeps St'
-            f = v / 0.1
-            d["particles"]["density"] = f"{rho_s / f} kg/m^3"
-            for wall in ("bottom", "top"):
-                speed = float(base["walls"][wall]["velocity"].split()[0])
-                d["walls"][wall]["velocity"] = f"{speed * f} m/s"
-        pb = problem_from_scene(scene_from(d))
-        assert getattr(pb, key) == pytest.approx(v, rel=1e-4)
-        out.append(24.0 * solve(d).sqrtT_over_U)  # 2T^½/(Γσ), Γ = U/Y', Y' = 12σ (Fig. 4.3)
-    return np.array(out)
+    d = example_dict("gas_fig4_3_st100")
+    d["solver"] = {"continuation": continuation}
+    if key == "St_prime":  # St' ∝ ρ_s at fixed Re'
+        d["particles"]["density"] = f"{rho_s * v / 100.0} kg/m^3"
+    else:  # Re' ∝ U at fixed ε_m; ρ_s ∝ 1/U keeps St'
+        f = v / 0.1
+        d["particles"]["density"] = f"{rho_s / f} kg/m^3"
+        for wall in ("bottom", "top"):
+            speed = float(base["walls"][wall]["velocity"].split()[0])
+            d["walls"][wall]["velocity"] = f"{speed * f} m/s"
+    assert getattr(problem_from_scene(scene_from(d)), key) == pytest.approx(v, rel=1e-4)
+    return d
 
 
-def test_temperature_falls_with_decreasing_stokes_number():
-    # Fig. 4.3: St' = 100, 50, 40, 30, 20, 15, 10 and 5 at Re' = 0.1, from top to bottom
-    w = _sweep("St_prime", (100.0, 50.0, 40.0, 30.0, 20.0, 15.0, 10.0, 5.0))
-    means = w.mean(axis=1)
-    assert np.all(np.diff(means) < 0)
-    assert 8.5 < means[0] < 9.5 and 0.55 < means[-1] < 0.7
-    # down to St' = 10 the solutions form one branch, and T falls at every y; the walls become
-    # the main source, so the profile turns concave (hotter at the walls)
-    assert np.all(np.diff(w[:-1], axis=0) < 0)
-    assert w[-2][0] > 5 * w[-2][len(w[-2]) // 2]
-    # (that branch ends near St' ≈ 8.7, where its cold core reaches ν_c; at St' = 5 Newton,
-    # started from the simple-shear temperature (7.4), finds a nearly homogeneous flow, colder
-    # on average but not at every y)
+def _sweep(key, values, continuation="auto"):
+    """2T^½/(Γσ), Γ = U/Y', Y' = 12σ (Fig. 4.3), and the solutions."""
+    sols = [solve(_scene(key, v, continuation)) for v in values]
+    return np.array([24.0 * sol.sqrtT_over_U for sol in sols]), sols
+
+
+def test_temperature_falls_with_decreasing_stokes_number_on_the_branch_from_the_dry_limit():
+    # Fig. 4.3: St' = 100, 50, 40, 30, 20, 15, 10 and 5 at Re' = 0.1, from top to bottom. The
+    # branch Fig. 4.3 follows is the one connected to St → ∞ (the LB runs, and the thesis's
+    # discussion, lower St' from the nearly dry flow): continuation in St' from St' = 100
+    St = (100.0, 50.0, 40.0, 30.0, 20.0, 15.0, 10.0)
+    w, sols = _sweep("St_prime", St, continuation="stokes")
+    centre = w[:, w.shape[1] // 2]
+    assert np.all(np.diff(centre) < 0) and np.all(np.diff(w.mean(axis=1)) < 0)
+    assert np.all(np.diff(w, axis=0) < 0)  # T falls at every y
+    assert 8.5 < w[0].mean() < 9.5
+    # the walls become the main source, so the profile turns concave (hotter at the walls)
+    assert w[-1][0] > 5 * centre[-1]
+    # the path is recorded: St' lowered monotonically from 100 to the scene's
+    path = [p["St_prime"] for p in sols[-1].continuation_path if "St_prime" in p]
+    assert path[0] == pytest.approx(100.0, rel=1e-4) and path[-1] == pytest.approx(St[-1], rel=1e-4)
+    assert np.all(np.diff(path) < 0)
+    # for St' ≥ 10 Newton from the default guess lands on the same branch
+    direct = solve(_scene("St_prime", St[-1]))
+    assert max_difference(direct, sols[-1]) < 1e-8
+
+    # St' = 5: as St' falls the cold core densifies and reaches ν_c before St' = 5 (the
+    # branch has no collisional steady state there), and the error says so
+    with pytest.raises(ConvergenceError, match="connected to St' → ∞") as err:
+        solve(_scene("St_prime", 5.0, continuation="stokes"))
+    assert "ν_c" in err.value.hint and "x/H = 0.50" in err.value.hint and err.value.residual_history
+    # ... while Newton from the simple-shear guess (7.4) finds a nearly homogeneous state on
+    # another branch: colder on average than St' = 10, but hotter in the centre
+    uniform = 24.0 * solve(_scene("St_prime", 5.0)).sqrtT_over_U
+    assert uniform.mean() < w[-1].mean() and uniform[len(uniform) // 2] > centre[-1]
+    assert np.ptp(uniform) < 0.5 * uniform.mean() < np.ptp(w[-1])
+
+
+def test_stokes_continuation_is_a_validated_solver_option():
+    d = _scene("St_prime", 50.0, continuation="stokes")
+    d["solver"]["continuation"] = "stoke"
+    with pytest.raises(SceneError) as err:
+        scene_from(d)
+    assert err.value.field == "solver.continuation"
+    dry = example_dict("symmetric_couette")
+    dry["solver"] = {"continuation": "stokes"}  # parses, but there is no Stokes number to continue in
+    with pytest.raises(SceneError, match="gas") as err:
+        granulex.solve(scene_from(dry), n=16)
+    assert err.value.field == "solver.continuation"
 
 
 def test_temperature_falls_with_increasing_reynolds_number():
     # Fig. 4.7: Re' = 0.1, 0.5, 1, 2, 10 at St' = 100; T falls to "about 1/16" at Re' = 10
-    w = _sweep("Re_prime", (0.1, 0.5, 1.0, 2.0, 10.0))
+    w, _ = _sweep("Re_prime", (0.1, 0.5, 1.0, 2.0, 10.0))
     assert np.all(np.diff(w, axis=0) < 0)
     T_ratio = (w[-1] ** 2).mean() / (w[0] ** 2).mean()
     assert 1 / 25 < T_ratio < 1 / 10
@@ -293,3 +327,49 @@ def test_volume_fractions_outside_the_correlations_are_reported():
     d["closures"] = {"drag": "test_narrow_drag"}
     with pytest.warns(ClosureValidityWarning, match="drag 'test_narrow_drag': nu spans"):
         granulex.solve(scene_from(d), n=32)
+
+
+# --------------------------------------------------------------------------- wide channels and simple shear
+def _core_against_simple_shear(pb, n):
+    """(T^½/(Γσ) at the centre line over simple shear's (7.4) at the centre's ν, shear rate Γ
+    and gas, the walls' net supply of fluctuation energy over the bulk production)."""
+    from granulex.simple_shear import fluctuation_velocity
+
+    model, z, _, _ = solve_problem(pb, n)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ClosureValidityWarning)
+        out = model.summarise(z)
+    j, x = n // 2, model.x
+    shear = (out["u"][j + 1] - out["u"][j - 1]) / (x[j + 1] - x[j - 1])  # Γ in U/σ
+    simple = fluctuation_velocity(out["nu"][j], shear / (18.0 * pb.mu_g), density_ratio=pb.rho_g, e_eff=pb.e_eff,
+                                  eps_m=pb.eps_m, radial_distribution=pb.radial_distribution, transport=pb.transport,
+                                  viscous_dissipation=pb.viscous_dissipation)
+    b = out["budget"]
+    supply = sum(v for k, v in b.items() if k.startswith("wall_flux:"))
+    production = sum(v for k, v in b.items() if not k.startswith("wall_flux:") and v > 0)
+    return out["w"][j] / shear / simple, supply / production
+
+
+def test_a_wide_channel_approaches_simple_shear_in_its_core():
+    # Issue 6: with weakly dissipative walls the core of a wide channel obeys the local balance
+    # of simple shear (7.1)/(7.4). Elastic bumpy walls (e_w = 1, the walls of Fig. 4.2) with the
+    # gas of Fig. 4.3 at St' = 100 on the narrow channel, ν̄ = 0.1, widened at a fixed overall
+    # shear rate and gas (St on the width and Re held: the wall speed grows with H).
+    base = problem_from_scene(scene_from(example_dict("gas_fig4_3_st100"))).with_(nu_bar=0.1)
+    assert all(w.restitution == 1.0 for w in base.walls) and base.e_eff == 1.0
+    widths = (20.0, 40.0, 80.0, 160.0, 320.0)
+    ratio, supply = np.array([_core_against_simple_shear(base.with_(H=H), int(2 * H)) for H in widths]).T
+    # elastic walls supply energy (slip work); it is a fixed flux per wall while the bulk
+    # production grows like H, so its share falls like σ/H ...
+    assert np.all(supply > 0) and np.all(np.diff(supply) < 0)
+    assert np.allclose(supply[:-1] / supply[1:], 2.0, rtol=0.15)
+    # ... and the core is hotter than simple shear by less than that share (were all of it
+    # dissipated in the core, with production ∝ T^½ and viscous dissipation growing at least
+    # like T, T^½ would rise by that fraction at most): the deviation falls like σ/H too
+    deviation = ratio - 1.0
+    assert np.all(deviation > 0) and np.all(deviation < supply)
+    assert np.all(deviation[:-1] / deviation[1:] > 1.6)
+    # once H is many conduction lengths the wall layers leave the core: faster than σ/H, and
+    # at 320σ less than half the walls' share reaches the centre
+    assert deviation[-2] / deviation[-1] > 3.0  # first order would give 2
+    assert deviation[-1] < 0.5 * supply[-1] and deviation[-1] < 0.02
