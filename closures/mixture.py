@@ -505,6 +505,14 @@ class ExactMixtureTheory(MixtureTheory):
         dnA, dnB = self.number_density_gradients(nu_A, nu_B, T, dT_dy, gravity)
         return (nB * dnA - nA * dnB) / (nA + nB) ** 2
 
+    def log_ratio_gradient(self, nu_A, nu_B, T, dT_dy, gravity=0.0):
+        """d ln(n_A/n_B)/dy = (1/n_A) dn_A/dy − (1/n_B) dn_B/dy from (3.51)-(3.52); equals
+        dx/dy · 4/(1 − 4x²), without the loss of digits of x = (n_A − n_B)/(2n) near ±½ when one
+        species nearly vanishes. ``gravity`` may be an array (e.g. −u²/r in an annulus, §3.2.3)."""
+        nA, nB = self.number_densities(nu_A, nu_B)
+        dnA, dnB = self.number_density_gradients(nu_A, nu_B, T, dT_dy, gravity)
+        return dnA / nA - dnB / nB
+
 
 # --------------------------------------------------------------------------- simplified theory
 def R_coefficient(nu, diffusion_terms=1):
@@ -618,12 +626,18 @@ class SimplifiedMixtureTheory(MixtureTheory):
     def x_gradient(self, x, nu, dlnw_dy, g_over_w2=0.0):
         """dx/dy (re-derived Eq. 3.60) for ℓ = (1/w) dw/dy and g/w² (g towards −y), in 1/r_AB."""
         _check_x(x)
+        return 0.25 * (1.0 - 4.0 * x**2) * self.log_ratio_gradient(nu, dlnw_dy, g_over_w2)
+
+    def log_ratio_gradient(self, nu, dlnw_dy, g_over_w2=0.0):
+        """d ln(n_A/n_B)/dy = 4/(1 − 4x²) dx/dy = −2{ℓ[R δr + c_m δm] + (g/w²)[δm + b_r δr]} (the
+        re-derived 3.60 without its factor (1 − 4x²)/2, which holds no information near x = ±½).
+        ``g_over_w2`` may be an array: in an annulus g → −u²/r (§3.2.3, "replace g in (3.63)")."""
         _check_nu(nu)
         dr, dm = self.delta_r, self.delta_m
         bracket = (dlnw_dy * (R_coefficient(nu, self.diffusion_terms) * dr
                               + mass_coefficient(nu, self.diffusion_terms) * dm)
                    + g_over_w2 * (dm + buoyancy_coefficient(nu) * dr))
-        return -0.5 * (1.0 - 4.0 * x**2) * bracket
+        return -2.0 * bracket
 
     def nu_tilde(self, nu_bar, number_fraction_bar):
         """(ν̃_A, ν̃_B) of (3.62): ν̃_i ≡ ν̄_i n̄/n̄_i = v_i n̄ (the printed ν̄n̄/n̄_i lacks the index i)."""

@@ -19,10 +19,15 @@ class RectilinearChannel(Geometry):
     H = Y − (d₀ + d₁)/2 − σ. With side walls a distance Z apart, the depth available to
     sphere centres is W = Z − σ and the depth-averaged equations (3.24)-(3.30) apply;
     without them the flow is periodic in z.
+
+    Between two imposed-state planes (thesis Fig. 3.11; ``walls.*.type = "imposed_state"``)
+    give ``plane_separation`` instead of ``bump_centre_separation``: a plane sits at sphere
+    centres and counts as d = −σ in the rule above, so H = plane separation/σ.
     """
 
-    bump_centre_separation: float  # Y [m]
+    bump_centre_separation: float  # Y [m] (or the plane separation)
     side_wall_gap: float | None = None  # Z [m]
+    between_planes: bool = False  # Y was given as geometry.plane_separation
     name: ClassVar[str] = "channel"
     wall_names: ClassVar[tuple[str, str]] = ("bottom", "top")
 
@@ -35,6 +40,9 @@ class RectilinearChannel(Geometry):
         return self.side_wall_gap
 
     def flow_width(self, sigma, bump_diameters):
+        if self.between_planes and tuple(bump_diameters) != (-1.0, -1.0):
+            raise SceneError("geometry.plane_separation", self.bump_centre_separation,
+                             "two bounding walls of type 'imposed_state' (or give bump_centre_separation)")
         H = (self.bump_centre_separation - 0.5 * sum(bump_diameters) * sigma - sigma) / sigma
         if H <= 0:
             raise SceneError("geometry.bump_centre_separation", self.bump_centre_separation,
@@ -43,13 +51,17 @@ class RectilinearChannel(Geometry):
 
     @classmethod
     def from_table(cls, t, prefix="geometry"):
-        Y = units.quantity(f"{prefix}.bump_centre_separation", t.get("bump_centre_separation"), "[length]",
-                           positive=True)
+        planes = "plane_separation" in t
+        if planes and "bump_centre_separation" in t:
+            raise SceneError(f"{prefix}.plane_separation", t["plane_separation"],
+                             "either bump_centre_separation or plane_separation")
+        key = "plane_separation" if planes else "bump_centre_separation"
+        Y = units.quantity(f"{prefix}.{key}", t.get(key), "[length]", positive=True)
         Z = t.get("side_wall_gap")
         if Z is not None:
             Z = float(units.quantity(f"{prefix}.side_wall_gap", Z, "[length]", positive=True).magnitude)
-        return cls(float(Y.magnitude), Z)
+        return cls(float(Y.magnitude), Z, planes)
 
     def describe(self):
-        return {"type": self.name, "bump_centre_separation_m": self.bump_centre_separation,
-                "side_wall_gap_m": self.side_wall_gap}
+        key = "plane_separation_m" if self.between_planes else "bump_centre_separation_m"
+        return {"type": self.name, key: self.bump_centre_separation, "side_wall_gap_m": self.side_wall_gap}

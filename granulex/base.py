@@ -188,6 +188,14 @@ class Wall(abc.ABC):
     def inelastic(self) -> bool:
         return True
 
+    @property
+    def imposed_fluctuation_velocity(self) -> float | None:
+        """√T [m/s] imposed at this boundary if it is a plane of imposed state (u and T given
+        instead of a wall condition, thesis Fig. 3.11; see :mod:`granulex.planes`), else None.
+        A plane's u is its ``velocity``; it has no flux model (the models recover the stress
+        and energy flux through it from the half-cell balance)."""
+        return None
+
     def describe(self) -> dict:
         return {"type": self.name, "reference": self.reference}
 

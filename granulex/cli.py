@@ -113,7 +113,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--quick", action="store_true", help="a reduced sweep (under a minute)")
     bench.add_argument("--out", default="bench", help="output directory (default: bench/)")
     bench.set_defaults(func=_bench)
-    fig = sub.add_parser("figure", help="draw a thesis figure by number (2.2, 2.5, 2.6, 2.8, 2.9, 3.3, B.1, B.2)")
+    fig = sub.add_parser("figure", help="draw a thesis figure by number (2.2, 2.5, 2.6, 2.8, 2.9, 3.3, 3.12, B.1, B.2)")
     fig.add_argument("number")
     fig.add_argument("--out", help="PNG path (default figure_<number>.png)")
     fig.set_defaults(func=_figure)

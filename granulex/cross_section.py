@@ -87,6 +87,9 @@ class CrossSectionModel:
             raise SceneError("geometry.side_wall_gap", None, "side walls: the cross-section model needs them")
         if problem.metric != "planar":
             raise SceneError("solver.model", "cross_section", "a rectilinear channel (the annulus is 1-D only)")
+        if any(getattr(w, "imposed_fluctuation_velocity", None) is not None for w in problem.walls):
+            raise SceneError("solver.model", "cross_section", "the 1-D model 'fully_developed_1d' for imposed "
+                                                              "planes (granulex.planes is 1-D)")
 
     @classmethod
     def default_grid(cls, points: int, problem: Problem) -> tuple:

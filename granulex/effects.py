@@ -120,16 +120,28 @@ class SideWalls(Effect):
     def applies(cls, problem):
         return problem.W is not None
 
+    @staticmethod
+    def contact(s, wall):
+        """(traction S, energy flux Q) of a side wall at rest on the flow, at every node: the
+        slip is −u and N = P, so S = (S/N)(−u, w) P (3.27) and Q = (Q/(N√T))(−u, w) P w (3.28).
+        A state may bring its own ``side_wall_contact(wall)``: a binary mixture sums the
+        species' contributions (3.53)-(3.54) (granulex.mixture_model)."""
+        own = getattr(s, "side_wall_contact", None)
+        if own is not None:
+            return own(wall)
+        return wall.stress_ratio(-s.u, s.w) * s.P, wall.energy_flux(-s.u, s.w) * s.P * s.w
+
+    def _contacts(self, s):
+        return [self.contact(s, wall) for wall in s.problem.side_walls]
+
     def _tractions(self, s):
-        # slip of a wall at rest relative to the flow is −u; traction on the flow is (S/N) N, N = P
-        return [wall.stress_ratio(-s.u, s.w) * s.P for wall in s.problem.side_walls]
+        return [S for S, _ in self._contacts(s)]
 
     def momentum(self, s):
         return sum(self._tractions(s)) / s.problem.W
 
     def energy(self, s):
-        W = s.problem.W
-        flux = sum(wall.energy_flux(-s.u, s.w) for wall in s.problem.side_walls) * s.P * s.w / W
+        flux = sum(Q for _, Q in self._contacts(s)) / s.problem.W
         return {"side_wall_flux": flux, "side_wall_shear_production": side_wall_production(*self._tractions(s), s.eta)}
 
 
@@ -158,17 +170,19 @@ class BodyForce(Effect):
 class Curvature(Effect):
     """Centripetal acceleration of the azimuthal flow in an annulus: dP/dr = ρu²/r (3.31),
     which makes the pressure non-uniform and enters the volume-fraction balance (3.35).
-    (The metric factors r², r³ of (3.32)-(3.33) belong to the annulus geometry.)"""
+    (The metric factors r², r³ of (3.32)-(3.33) belong to the annulus geometry.) ρ is the
+    state's mass density (ν for one species, in ρ_s; Σ ρ_i for a binary mixture, where u²/r
+    replaces g in (3.37) and in the segregation equation, §3.2.3)."""
 
     name = "curvature"
-    reference = "Eqs. (3.31), (3.35)"
+    reference = "Eqs. (3.31), (3.35); for mixtures (3.37), (3.51)-(3.52), (3.63) with g → −u²/r (§3.2.3)"
 
     @classmethod
     def applies(cls, problem):
         return problem.metric == "cylindrical"
 
     def pressure_gradient(self, s):
-        return s.nu * s.u**2 / s.r
+        return s.rho * s.u**2 / s.r
 
 
 

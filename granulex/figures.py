@@ -43,6 +43,44 @@ def figure_3_3(path, points: int = 64):
     plt.close(fig)
 
 
+def figure_3_12(path, points: int = 64):
+    """Fig. 3.12: binary mixture (ceramic A, nitinol B) in the axisymmetric Couette cell with side
+    walls (example binary_fig3_12): u/U, √T/U and the number fractions φ_i = (n_i/n)/(n̄_i/n̄)
+    across the cell, exact (Jenkins–Mancini) and simplified (Arnarson–Jenkins) theories."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import tomllib
+
+    from .scene import Scene, example_text
+    from .solver import solve
+
+    d = tomllib.loads(example_text("binary_fig3_12"))
+    sols = {}
+    for theory in ("jenkins_mancini", "arnarson_jenkins"):
+        d["closures"]["mixture_theory"] = theory
+        sols[theory] = solve(Scene.from_dict(d, source="example:binary_fig3_12"), n=points)
+    fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.8), sharey=True)
+    style = {"jenkins_mancini": ("-", "exact"), "arnarson_jenkins": ("--", "simplified")}
+    for theory, sol in sols.items():
+        ls, name = style[theory]
+        y = sol.x_over_H  # 0 at the inner cylinder
+        axes[0].plot(sol.profiles["phi_A"], y, "b" + ls, label=f"$\\phi_A$ {name}")
+        axes[0].plot(sol.profiles["phi_B"], y, "r" + ls, label=f"$\\phi_B$ {name}")
+        axes[1].plot(sol.u_over_U, y, "k" + ls, label=name)
+        axes[2].plot(sol.sqrtT_over_U, y, "k" + ls, label=name)
+    for ax, label in zip(axes, ("$(n_i/n)/(\\bar n_i/\\bar n)$", "$u/U$", "$T^{1/2}/U$")):
+        ax.set_xlabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("$(r - r_i)/H$ (inner cylinder at 0)")
+    fig.suptitle("Fig. 3.12 conditions: ceramic (A) and nitinol (B) in the Couette cell, side walls", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 FIGURES = {
     "2.2": ("granulex.verification.bumpy_quadrature", "figure_2_2",
             "stress ratio and heat flux at smooth bumpy walls: large-slip theory, quadrature, Richman & Chou"),
@@ -51,6 +89,7 @@ FIGURES = {
     "2.8": ("granulex.symbolic.bumpy_frictional", "figure_2_8", "bumpy frictional wall, planar flows (§2.3)"),
     "2.9": ("granulex.symbolic.bumpy_frictional", "figure_2_9", "3-D spheres at bumpy frictional walls (§2.4)"),
     "3.3": ("granulex.figures", "figure_3_3", "2-D cross section averaged over z vs the depth-averaged equations"),
+    "3.12": ("granulex.figures", "figure_3_12", "binary mixture in the axisymmetric Couette cell, both theories"),
     "B.1": ("granulex.symbolic.flat", "figure_B_1", "flat walls, Appendix B"),
     "B.2": ("granulex.symbolic.flat", "figure_B_2", "flat walls, Appendix B"),
 }

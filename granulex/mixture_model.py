@@ -1,15 +1,22 @@
 """Fully developed 1-D flow of a binary mixture of spheres A and B (thesis §3.2).
 
-Rectilinear cell without side walls (periodic in z), bounding walls moving in x, optional
-gravity g towards −y. The balances (3.36)-(3.38) with the mixture closures of
+Rectilinear cell, periodic in z or between flat side walls (depth-averaged as the single
+species, (3.24)-(3.30)), bounding walls moving in x, optional gravity g towards −y; or the
+axisymmetric Couette cell (geometry "annulus", §3.2.3, Fig. 3.12) with the metric of the
+single-species model (torque r²η r d(u/r)/dr, heat flux r κ dT/dr, r-weighted constraints
+(3.34)) and the centripetal acceleration u²/r in place of g in (3.37) and in the segregation
+equation: dP/dr = +ρu²/r. The side-wall terms and u²/r are those of the effects
+``side_walls`` and ``curvature`` (granulex.effects), evaluated on the mixture state with the
+mixture's side-wall contact (:meth:`BinaryMixtureModel.wall_contact`). The balances (3.36)-(3.38) with the mixture closures of
 ``closures/mixture.py`` (registered "jenkins_mancini" or "arnarson_jenkins"), equipartition
 T_A = T_B = T:
 
 * streamwise momentum (3.36): dS/dy = 0 (+ ρf with a streamwise body force), S = η du/dy;
 * fluctuation energy (3.38): −dq/dy + S du/dy − γ = 0, q = −κ dT/dy;
 * transverse momentum (3.37): dP/dy = −ρg, P from (3.39) (exact) or (3.56) (simplified);
-* composition: dx/dy, x = (n_A − n_B)/(2n), from (3.51)-(3.52) combined (exact theory;
-  ``segregation_gradient``) or the re-derived (3.60) (simplified theory; ``x_gradient``);
+* composition: d ln(n_A/n_B)/dy = 4/(1 − 4x²) dx/dy, x = (n_A − n_B)/(2n), from (3.51)-(3.52)
+  combined (exact theory) or the re-derived (3.60) (simplified theory), ``log_ratio_gradient``
+  of either (x loses its digits where one species nearly vanishes);
 * integral constraints (3.55) on each species, written for ν_i = v_i n_i:
   I_i(0) = 0, dI_i/dy = ν_i/H, I_i(H) = ν̄_i.
 
@@ -45,6 +52,7 @@ from .errors import MISSING, SceneError
 from .model import Model, nodal_shear_production
 
 FIELDS = ("u", "lnT", "ln_nu_A", "ln_nu_B", "I_A", "I_B")
+SHARED_EFFECTS = ("side_walls", "curvature")  # evaluated by granulex.effects on the mixture state
 U_, L_, A_, B_, IA_, IB_ = range(len(FIELDS))
 NU_C = 0.64  # the mixture closures are not evaluated at or above random close packing
 SPECIES = ("A", "B")
@@ -112,6 +120,10 @@ class MixtureWall(Wall):
     @property
     def inelastic(self) -> bool:
         return any(w.inelastic for w in (self.equivalent, *self.species))
+
+    @property
+    def imposed_fluctuation_velocity(self):  # a plane of imposed state (granulex.planes)
+        return self.equivalent.imposed_fluctuation_velocity
 
     def normal_stress_factor(self, v, w):
         return self.equivalent.normal_stress_factor(v, w)
@@ -231,19 +243,14 @@ class BinaryMixtureModel(Model):
         if not isinstance(mix, BinaryMixture):
             raise SceneError("solver.model", self.name, "a scene with [species.A] and [species.B] tables "
                                                         "(or solver.model = 'fully_developed_1d')")
-        if problem.metric != "planar" or problem.W is not None or problem.has_gas:
-            raise SceneError("geometry", problem.metric, "a rectilinear channel without side walls or gas "
-                                                         "(the 1-D mixture model)")
+        if problem.has_gas:
+            raise SceneError("gas", "[gas]", "no gas: the binary-mixture model is for dry flows")
         self.problem, self.mixture, self.theory = problem, mix, mix.theory
         self.exact = hasattr(self.theory, "segregation_gradient")
-        self.n, self.grid, self.h = n, (n,), problem.H / n
-        self.x = np.linspace(0.0, problem.H, n + 1)
-        self.r = np.ones(n + 1)
-        self.rf = np.ones(n)
-        self.r_flux = np.ones(n + 2)
-        self.volume = np.full(n + 1, self.h)
-        self.volume[[0, -1]] = 0.5 * self.h
-        self.effects = []
+        self._set_grid(n)  # the channel or annulus metric of the single-species model
+        # the effects whose terms the mixture takes from the effect classes (with the mixture's
+        # side-wall contact and ρ); the collisional terms are the mixture theory's own
+        self.effects = [e for e in problem.effects if e.name in SHARED_EFFECTS]
         self.extra_fields = {}
         self.field_names = FIELDS
         self.nf = len(FIELDS)
@@ -261,6 +268,7 @@ class BinaryMixtureModel(Model):
         if not self.exact:
             self.e_bar = float(th.mean_restitution(problem.nu_bar))  # (3.59) averaged e at (ν̄, x̄)
         self.segregation_scale = 1.0  # < 1 only while the initial guess is built (see initial_guess)
+        self.curvature_scale = 1.0  # likewise for the centripetal load u²/r
 
     @property
     def active_effects(self):
@@ -288,7 +296,7 @@ class BinaryMixtureModel(Model):
             raise _Invalid
         nA, nB = nuA / self.v["A"], nuB / self.v["B"]
         s = SimpleNamespace(u=u, T=T, w=w, nu_A=nuA, nu_B=nuB, nu=nu, n_A=nA, n_B=nB, I_A=IA, I_B=IB,
-                            lnT=lnT, x=0.5 * (nA - nB) / (nA + nB))
+                            lnT=lnT, ln_nu_A=aA, ln_nu_B=aB, x=0.5 * (nA - nB) / (nA + nB))
         s.rho = np.pi / 6.0 * (nA * self.m["A"] + nB * self.m["B"])
         s.n_nu = np.pi / 6.0 * (nA + nB)
         if self.exact:
@@ -303,44 +311,84 @@ class BinaryMixtureModel(Model):
             s.eta = th.viscosity(nu, G) * w
             s.kappa = th.conductivity(nu, G) * w
             s.gamma = th.dissipation(nu, G, self.e_bar) * w**3 * self.dissipation_factor
-        s.shear_face = np.diff(u) / h
+        # the metric of the single-species model: face shear rate r d(u/r)/dr (du/dy in a
+        # channel), momentum flux r²η r d(u/r)/dr (torque, 3.32) and heat flux r κ dT/dr (3.33)
+        r, rf = self.r, self.rf
+        s.problem, s.r = pb, r
+        s.shear_face = rf * np.diff(u / r) / h
         s.eta_face = 0.5 * (s.eta[..., 1:] + s.eta[..., :-1])
-        s.mom_face = s.eta_face * s.shear_face
-        s.heat_face = 0.5 * (s.kappa[..., 1:] + s.kappa[..., :-1]) * np.diff(T) / h
+        s.mom_face = rf**2 * s.eta_face * s.shear_face
+        s.heat_face = rf * 0.5 * (s.kappa[..., 1:] + s.kappa[..., :-1]) * np.diff(T) / h
+        # side walls at rest (slip −u at every node), for granulex.effects.SideWalls
+        s.side_wall_contact = lambda wall: self.wall_contact(s, wall, -u, slice(None))
         # bounding walls: v = wall speed − flow speed; (3.53)-(3.54) per species, or the equivalent wall
         s.slip, s.stress_ratio, s.Q_wall = [], [], []
         for k, node in ((0, 0), (1, -1)):
-            wall = pb.walls[k]
             v = pb.wall_speeds[k] - u[..., node]
-            P = s.P[..., node]
-            if self.exact:
-                S, Q = 0.0, 0.0
-                for i, w_i_wall, P_i in zip(SPECIES, wall.species, s.P_species):
-                    w_i = np.sqrt(T[..., node] / self.m[i])
-                    S = S + P_i[..., node] * w_i_wall.stress_ratio(v, w_i)
-                    Q = Q + P_i[..., node] * w_i * w_i_wall.energy_flux(v, w_i)
-                ratio = S / P
-            else:
-                ratio = wall.equivalent.stress_ratio(v, w[..., node])
-                Q = P * w[..., node] * wall.equivalent.energy_flux(v, w[..., node])
+            S, Q = self.wall_contact(s, pb.walls[k], v, node)
             s.slip.append(v)
-            s.stress_ratio.append(ratio)
+            s.stress_ratio.append(S / s.P[..., node])
             s.Q_wall.append(Q)
         s.tau_wall = (-s.stress_ratio[0] * s.P[..., 0], s.stress_ratio[1] * s.P[..., -1])
         s.shear_production = nodal_shear_production(s.eta, s.eta_face, s.shear_face, s.tau_wall)
         return s
 
+    def wall_contact(self, s, wall, v, node):
+        """Shear traction S and fluctuation-energy flux Q of a :class:`MixtureWall` on the flow
+        at ``node`` (an index, or slice(None) for a side wall along the whole profile), the wall
+        moving at ``v`` relative to the flow. Exact theory, (3.53)-(3.54): S = Σ_i P_i (S/N)_i(v, w_i)
+        and Q = Σ_i P_i w_i (Q/(N√T))_i(v, w_i), w_i = (T/m_i)^½, each species seeing its own wall
+        (its diameter; its own impact properties if the scene gives them per species). Simplified
+        theory (§3.2.2): the equivalent constituent's wall, S = P (S/N)(v, w), Q = P w (Q/(N√T))(v, w).
+        For side walls N = P as in (3.27)-(3.28)."""
+        P, T = s.P[..., node], s.T[..., node]
+        if not self.exact:
+            w = s.w[..., node]
+            return P * wall.equivalent.stress_ratio(v, w), P * w * wall.equivalent.energy_flux(v, w)
+        S, Q = 0.0, 0.0
+        for i, wall_i, P_i in zip(SPECIES, wall.species, s.P_species):
+            w_i = np.sqrt(T / self.m[i])
+            S = S + P_i[..., node] * wall_i.stress_ratio(v, w_i)
+            Q = Q + P_i[..., node] * w_i * wall_i.energy_flux(v, w_i)
+        return S, Q
+
     def _composition_gradient(self, s):
-        """dx/dy at the faces: (3.51)-(3.52) (exact) or the re-derived (3.60) (simplified)."""
+        """d ln(n_A/n_B)/dy at the faces, = 4/(1 − 4x²) dx/dy: (3.51)-(3.52) (exact) or the
+        re-derived (3.60) (simplified), with the body acceleration g of (3.37), −u²/r in the
+        annulus (§3.2.3). Written for ln(n_A/n_B) rather than x = (n_A − n_B)/(2n), which
+        loses its digits near ±½ (one species nearly absent, as at the outer wall of Fig. 3.12)."""
         h = self.h
         avg = lambda a: 0.5 * (a[..., 1:] + a[..., :-1])  # noqa: E731
         nuA, nuB, T = avg(s.nu_A), avg(s.nu_B), avg(s.T)
+        g = avg(s.body_acceleration)
         if self.exact:
-            grad = self.theory.segregation_gradient(nuA, nuB, T, np.diff(s.T) / h, self.g)
+            grad = self.theory.log_ratio_gradient(nuA, nuB, T, np.diff(s.T) / h, g)
         else:
-            x = self.theory.segregation_parameter(nuA, nuB)
-            grad = self.theory.x_gradient(x, nuA + nuB, 0.5 * np.diff(s.lnT) / h, self.g / T)
+            grad = self.theory.log_ratio_gradient(nuA + nuB, 0.5 * np.diff(s.lnT) / h, g / T)
         return grad if self.segregation_scale == 1.0 else self.segregation_scale * grad
+
+    def _effect_terms(self, s):
+        """What the shared effects contribute on the mixture state: the streamwise force (side-wall
+        shear Σ S/W, (3.25)/(3.32)), the named energy sources (side-wall flux Σ Q/W and the
+        production of the z-linear side-wall stress, (3.26)/(3.33) via
+        :func:`granulex.effects.side_wall_production`) and the transverse pressure gradient
+        dP/dx = −ρg (3.37), + ρu²/r (3.31) in the annulus. Sets ``s.dP_dx`` and
+        ``s.body_acceleration`` = −(dP/dx)/ρ, the g of the segregation equations (3.51)-(3.52),
+        (3.60)/(3.63): the centripetal acceleration u²/r replaces g (§3.2.3)."""
+        zeros = np.zeros_like(s.u)
+        force, energy = zeros, {}
+        dP = -s.rho * self.g if self.g else zeros
+        for eff in self.effects:
+            m = eff.momentum(s)
+            if m is not None:
+                force = force + m
+            energy.update(eff.energy(s))
+            grad = eff.pressure_gradient(s)
+            if grad is not None:
+                dP = dP + self.curvature_scale * grad
+        s.dP_dx = dP
+        s.body_acceleration = -dP / s.rho
+        return force, energy
 
     # ------------------------------------------------------------------ residual
     def residual(self, z, parts: bool = False):
@@ -350,27 +398,41 @@ class BinaryMixtureModel(Model):
             if parts:
                 raise
             return np.full(z.shape, np.nan)
-        pb, h, V, H = self.problem, self.h, self.volume, self.problem.H
-        mom_flux = np.concatenate([s.tau_wall[0][..., None], s.mom_face, s.tau_wall[1][..., None]], axis=-1)
-        R_u = np.diff(mom_flux) + (V * s.rho * pb.Fr if pb.Fr else 0.0)
-        heat_flux = np.concatenate([-s.Q_wall[0][..., None], s.heat_face, s.Q_wall[1][..., None]], axis=-1)
-        R_T = np.diff(heat_flux) + V * (s.shear_production - s.gamma)
-        # (3.37) on each interval, at its left node; the last node holds I_A(H) = ν̄_A
+        pb, h, V, H, r = self.problem, self.h, self.volume, self.problem.H, self.r
+        force, energy_terms = self._effect_terms(s)
+        if pb.Fr:
+            force = force + s.rho * pb.Fr
+        # torque (r², 3.32) and energy (r, 3.33) in the annulus, as the single-species model
+        mom_flux = np.concatenate([(r[0] ** 2 * s.tau_wall[0])[..., None], s.mom_face,
+                                   (r[-1] ** 2 * s.tau_wall[1])[..., None]], axis=-1)
+        R_u = np.diff(mom_flux) + V * r**2 * force
+        self.planes.recover_stress(s, R_u)  # imposed planes (Fig. 3.11): stress from the half cell
+        heat_flux = np.concatenate([(-r[0] * s.Q_wall[0])[..., None], s.heat_face, (r[-1] * s.Q_wall[1])[..., None]],
+                                   axis=-1)
+        R_T = np.diff(heat_flux) + V * r * (s.shear_production - s.gamma + sum(energy_terms.values()))
+        R_u, R_T = self.planes.impose(s, R_u, R_T)  # ... energy flux from the half cell, Dirichlet rows
+        # (3.37)/(3.31) on each interval, at its left node; the last node holds I_A(H) = ν̄_A
         lnP = np.log(s.P)
-        load = s.rho * self.g / s.P
-        R_A = np.concatenate([np.diff(lnP) + 0.5 * h * (load[..., 1:] + load[..., :-1]),
+        load = s.dP_dx / s.P
+        R_A = np.concatenate([np.diff(lnP) - 0.5 * h * (load[..., 1:] + load[..., :-1]),
                               (s.I_A[..., -1] - self.nu_bar_species["A"])[..., None]], axis=-1)
         # composition on each interval; the last node holds I_B(H) = ν̄_B
-        R_B = np.concatenate([np.diff(s.x) - h * self._composition_gradient(s),
+        log_ratio = s.ln_nu_A - s.ln_nu_B  # ln(n_A/n_B) + const
+        R_B = np.concatenate([np.diff(log_ratio) - h * self._composition_gradient(s),
                               (s.I_B[..., -1] - self.nu_bar_species["B"])[..., None]], axis=-1)
-        R_I = [np.concatenate([I[..., :1], np.diff(I) - 0.5 * h * (nu_i[..., 1:] + nu_i[..., :-1]) / H], axis=-1)
-               for I, nu_i in ((s.I_A, s.nu_A), (s.I_B, s.nu_B))]
-        res = self.pack(R_u / s.P, R_T / (s.P * s.w), R_A, R_B, *R_I)
+        # (3.55) with the annulus weight r/R̄ of (3.34): I_i' = ν_i r/(R̄H)
+        weight = r / pb.R_bar
+        R_I = [np.concatenate([I[..., :1], np.diff(I) - 0.5 * h * (f[..., 1:] + f[..., :-1]) / H], axis=-1)
+               for I, f in ((s.I_A, s.nu_A * weight), (s.I_B, s.nu_B * weight))]
+        res = self.pack(R_u / (s.P * r**2), R_T / (s.P * s.w * r), R_A, R_B, *R_I)
         if not parts:
             return res
-        budget = {f"wall_flux:{name}": float(np.real(Q)) for name, Q in zip(pb.wall_names, s.Q_wall)}
-        budget["shear_production"] = float(np.sum(V * np.real(s.shear_production)))
-        budget["collisional_dissipation"] = -float(np.sum(V * np.real(s.gamma)))
+        budget = {f"wall_flux:{name}": float(np.real(r_ * Q)) for name, r_, Q in
+                  zip(pb.wall_names, (r[0], r[-1]), s.Q_wall)}
+        budget["shear_production"] = float(np.sum(V * r * np.real(s.shear_production)))
+        budget["collisional_dissipation"] = -float(np.sum(V * r * np.real(s.gamma)))
+        for key, term in energy_terms.items():
+            budget[key] = float(np.sum(V * r * np.real(term)))
         if pb.Fr:
             budget["body_force_work"] = 0.0  # the body force does no work on the fluctuations
         return res, s, budget
@@ -392,11 +454,16 @@ class BinaryMixtureModel(Model):
                  "phi_B": nB / n_total / (nbar["B"] / nbar["total"])}
         nu = np.real(s.nu)
         warnings = self.theory.check_validity(nu=nu, e_eff=min(self.theory.e_eff.values()))
-        return {"residual": float(np.max(np.abs(R))), "x_over_H": self.x / pb.H, "r_over_sigma": None,
+        cyl = pb.metric == "cylindrical"
+        if cyl:  # per unit area of the mean cylinder, as the single-species model
+            budget = {k: v / pb.R_bar for k, v in budget.items()}
+        weight = self.volume * self.r / (pb.R_bar * pb.H)  # the mean of (3.34) (1/H ∫ dy in a channel)
+        return {"residual": float(np.max(np.abs(R))), "x_over_H": self.x / pb.H,
+                "r_over_sigma": self.r.copy() if cyl else None,
                 "u": np.real(s.u), "w": np.real(s.w), "nu": nu, "P": np.real(s.P), "walls": walls,
-                "budget": budget, "nu_bar": float(np.sum(self.volume * nu) / pb.H), "extra": extra,
+                "budget": budget, "nu_bar": float(np.sum(weight * nu)), "extra": extra,
                 "effects": {}, "warnings": warnings,
-                "species_mean_number_density": {i: float(np.sum(self.volume * np.real(getattr(s, f"n_{i}"))) / pb.H)
+                "species_mean_number_density": {i: float(np.sum(weight * np.real(getattr(s, f"n_{i}"))))
                                                 for i in SPECIES},
                 "species_mean_number_density_target": {i: self.n_bar[i] for i in SPECIES}}
 
@@ -413,13 +480,13 @@ class BinaryMixtureModel(Model):
         z = self._uniform_guess()
         try:
             for scale in self.SEGREGATION_STEPS:
-                self.segregation_scale = scale
+                self.segregation_scale = self.curvature_scale = scale
                 self.g = scale * self.g_target
                 z, _ = newton(self, z, 1e-8, 40)
         except ConvergenceError:
             pass
         finally:
-            self.segregation_scale, self.g = 1.0, self.g_target
+            self.segregation_scale, self.curvature_scale, self.g = 1.0, 1.0, self.g_target
         return z
 
     def _uniform_guess(self):
@@ -428,6 +495,7 @@ class BinaryMixtureModel(Model):
         out = [u, lnT]
         for i in SPECIES:
             out.append(np.full_like(u, math.log(self.nu_bar_species[i])))
+        unit = self.volume_integral_of_unity()  # x/H in a channel
         for i in SPECIES:
-            out.append(self.nu_bar_species[i] * xi)
+            out.append(self.nu_bar_species[i] * unit)
         return self.pack(*out)

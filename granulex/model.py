@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from functools import cached_property
 from types import SimpleNamespace
 
 import numpy as np
@@ -23,6 +24,7 @@ from scipy.linalg import solve_banded
 from .effects import Effect, select_effects
 from .errors import SceneError
 from .gas import ClosureValidityWarning
+from .planes import ImposedPlanes, check_planes
 
 BASE_FIELDS = ("u", "lnT", "lnP", "I")  # effects may add fields (e.g. the gas velocity)
 U_, L_, P_, I_ = range(len(BASE_FIELDS))
@@ -66,6 +68,7 @@ class Problem:
 
     def __attrs_post_init__(self):
         object.__setattr__(self, "effects", select_effects(self, self.exclude_effects))
+        check_planes(self)
 
     @property
     def R_bar(self) -> float:
@@ -263,22 +266,36 @@ class Model:
 
     def __init__(self, problem: Problem, n: int):
         self.problem = problem
-        self.n = n
-        self.grid = (n,)
-        self.h = problem.H / n
-        self.x = np.linspace(0.0, problem.H, n + 1)
-        cyl = problem.metric == "cylindrical"
-        self.r = problem.r0 + self.x if cyl else np.ones(n + 1)
-        self.rf = 0.5 * (self.r[1:] + self.r[:-1])
-        self.r_flux = np.concatenate([self.r[:1], self.rf, self.r[-1:]])  # where momentum fluxes sit
-        self.volume = np.full(n + 1, self.h)  # control-volume widths
-        self.volume[[0, -1]] = 0.5 * self.h
+        self._set_grid(n)
         self.effects: list[Effect] = problem.effects
         # fields beyond the base four, each owned by the effect that adds its equation
         self.extra_fields = {f: e for e in self.effects for f in e.fields}
         self.field_names = BASE_FIELDS + tuple(self.extra_fields)
         self.nf = len(self.field_names)
         self.band = 2 * self.nf - 1  # rows of node j touch the unknowns of nodes j-1, j, j+1
+
+    def _set_grid(self, n: int):
+        """Nodes x_j = jH/n, the metric (r = r₀ + x in an annulus, 1 in a channel; r at the
+        faces and where the momentum fluxes sit) and the control-volume widths (half cells at
+        the walls). Shared with the binary-mixture model."""
+        pb = self.problem
+        self.n = n
+        self.grid = (n,)
+        self.h = pb.H / n
+        self.x = np.linspace(0.0, pb.H, n + 1)
+        cyl = pb.metric == "cylindrical"
+        self.r = pb.r0 + self.x if cyl else np.ones(n + 1)
+        self.rf = 0.5 * (self.r[1:] + self.r[:-1])
+        self.r_flux = np.concatenate([self.r[:1], self.rf, self.r[-1:]])  # where momentum fluxes sit
+        self.volume = np.full(n + 1, self.h)  # control-volume widths
+        self.volume[[0, -1]] = 0.5 * self.h
+
+    def volume_integral_of_unity(self):
+        """(1/(R̄H)) ∫₀ˣ r dx at the nodes (trapezoid; x/H in a channel): I(x)/ν of a uniform ν,
+        the weight of the mean-loading constraint (3.29)/(3.34)."""
+        pb = self.problem
+        weight = self.r / (pb.R_bar * pb.H)
+        return np.concatenate([[0.0], np.cumsum(0.5 * self.h * (weight[1:] + weight[:-1]))])
 
     @classmethod
     def default_grid(cls, points: int, problem: Problem) -> tuple:
@@ -287,6 +304,11 @@ class Model:
     @property
     def active_effects(self):
         return [e.name for e in self.effects]
+
+    @cached_property
+    def planes(self) -> ImposedPlanes:
+        """Bounding walls that are planes of imposed state (Fig. 3.11), see granulex.planes."""
+        return ImposedPlanes(self.problem, self.r)
 
     def fields(self, z) -> dict:
         """u/U, √T/U, ν and the fields effects add (e.g. u_g/U) at the nodes (for error estimates)."""
@@ -386,7 +408,7 @@ class Model:
         m = np.zeros((self.n + 1, self.nf))
         m[:, U_] = np.real(self.volume * s.rho / s.P)
         m[:, L_] = np.real(1.5 * self.volume * s.n_nu * s.w / s.P)
-        return m.ravel()
+        return self.planes.algebraic_rows(m.ravel(), self.nf, (U_, L_))
 
     # unknown vector <-> fields; a leading batch axis is allowed throughout (the Jacobian
     # evaluates all its complex-step perturbations in one call)
@@ -462,16 +484,19 @@ class Model:
             flux = eff.momentum_flux(s)
             if flux is not None:
                 mom_flux = mom_flux + self.r_flux**2 * flux
-            energy_terms.update(eff.energy(s))
             g = eff.pressure_gradient(s)
             if g is not None:
                 dlnP = dlnP + g / s.P
         R_u = np.diff(mom_flux) + V * r**2 * force
+        self.planes.recover_stress(s, R_u)  # before the energy terms: the shear production uses it
+        for eff in self.effects:
+            energy_terms.update(eff.energy(s))
 
         heat_flux = np.concatenate([(-r[0] * s.Q_wall[0])[..., None], s.heat_face, (r[-1] * s.Q_wall[1])[..., None]],
                                    axis=-1)
         source = sum(energy_terms.values()) if energy_terms else zeros
         R_T = np.diff(heat_flux) + V * r * source
+        R_u, R_T = self.planes.impose(s, R_u, R_T)  # Dirichlet rows at imposed planes (Fig. 3.11)
 
         # pressure: d ln P/dx (trapezoid) on intervals j..j+1 placed at node j; I rows at node j
         weight = s.nu * r / (pb.R_bar * pb.H)
@@ -504,7 +529,8 @@ class Model:
         u = a + (b - a) * (0.2 + 0.6 * xi)
         shear = max(abs(b - a), 1e-3) * 0.6 / pb.H
         T0 = shear**2 * (1.0 + np.pi / 12.0) / (15.0 * max(1.0 - pb.e_eff, 0.02))
-        return xi, u, shear, float(np.clip(T0, 1e-3 * max(abs(b - a), 1e-3) ** 2, 0.25))
+        u, T0 = self.planes.guess(xi, u, float(np.clip(T0, 1e-3 * max(abs(b - a), 1e-3) ** 2, 0.25)))
+        return xi, u, shear, T0
 
     def initial_guess(self):
         pb = self.problem
@@ -528,8 +554,7 @@ class Model:
             dP = nu * u**2 / self.r
             P = P0 + np.concatenate([[0.0], np.cumsum(0.5 * self.h * (dP[1:] + dP[:-1]))])
             lnP = np.log(P * P0 / np.mean(P))
-        weight = self.r / (pb.R_bar * pb.H)
-        I = np.concatenate([[0.0], np.cumsum(0.5 * self.h * (weight[1:] + weight[:-1]))]) * nu
+        I = self.volume_integral_of_unity() * nu
         base = dict(u=u, lnT=lnT, lnP=lnP, I=I)
         return self.pack(u, lnT, lnP, I, *(owner.initial_field(self, f, base) for f, owner in self.extra_fields.items()))
 

@@ -156,12 +156,6 @@ class Scene:
         gtype = require(gtable, "type", "geometry")
         gcls = registry.resolve("granulex.geometries", gtype, field="geometry.type")
         geometry = gcls.from_table({k: v for k, v in gtable.items() if k != "type"}, "geometry")
-        if mix is not None and (geometry.metric != "planar" or geometry.depth is not None):
-            side = geometry.depth is not None
-            raise SceneError("geometry.side_wall_gap" if side else "geometry.type",
-                             gtable.get("side_wall_gap") if side else gtype,
-                             "a rectilinear channel without side walls: the binary-mixture model is 1-D, "
-                             "periodic in z")
 
         wtables = require(d, "walls", "scene")
         expected_walls = list(geometry.wall_names)
@@ -289,6 +283,11 @@ def _mixture_parts(mix, options, ctable, closures, stable, solver, flow, geometr
     solver = evolve(solver, model=MIXTURE_MODEL)
     if gas is not None:
         raise SceneError("gas", "[gas]", "no gas: the binary-mixture model is for dry flows")
+    if geometry.metric != "planar" and (flow.gravity or flow.gravity_number):
+        key = "gravity" if flow.gravity else "gravity_number"
+        raise SceneError(f"flow.{key}", getattr(flow, key),
+                         "no transverse gravity in an annulus: the centripetal acceleration u²/r takes the place "
+                         "of g in (3.37) and the segregation equation (§3.2.3)")
     if flow.mean_volume_fraction is None:
         raise SceneError("flow.mean_volume_fraction", MISSING, "the total mean volume fraction of the mixture")
     opts = dict(MIXTURE_DEFAULTS, **options)

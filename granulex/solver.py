@@ -432,6 +432,8 @@ def _require_energy_sink(problem: Problem):
         return
     if any(w.inelastic or w.frictional for w in walls):
         return
+    if any(getattr(w, "imposed_fluctuation_velocity", None) is not None for w in walls):
+        return  # a plane of imposed T (Fig. 3.11) carries the surplus energy out of the flow
     raise SceneError("particles.restitution", problem.e,
                      "a sink of fluctuation energy: with elastic, frictionless grains and walls there is no "
                      "steady state (give e < 1, friction, or an inelastic or frictional wall)")

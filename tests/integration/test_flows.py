@@ -17,9 +17,12 @@ EXPECTED_EFFECTS = {
     "body_force_fig3_4": {"collisional_transport", "inelastic_dissipation", "side_walls", "body_force"},
     "couette_fig3_5": {"collisional_transport", "inelastic_dissipation", "side_walls", "curvature"},
     "cross_section_fig3_2": {"collisional_transport", "inelastic_dissipation"},
-    # binary mixtures (Figs. 3.8-3.10), model binary_mixture_1d
+    # binary mixtures (Figs. 3.8-3.11), model binary_mixture_1d
     **{name: {"collisional_transport", "inelastic_dissipation"} for name in ("binary_fig3_8", "binary_fig3_9",
-                                                                               "binary_fig3_10")},
+                                                                               "binary_fig3_10", "binary_fig3_11",
+                                                                               "binary_fig3_11_cell")},
+    # the binary mixture in the Couette cell with side walls (Fig. 3.12)
+    "binary_fig3_12": {"collisional_transport", "inelastic_dissipation", "side_walls", "curvature"},
     # elastic spheres in a gas (Figs. 4.3, 4.7): the gas is the only sink
     **{name: {"collisional_transport", "gas_momentum", "drag", "viscous_dissipation", "relative_motion_production",
               "gas_viscous_stress"} for name in ("gas_fig4_3_st5", "gas_fig4_3_st100", "gas_fig4_7_re10", "gas_fig4_5",

@@ -154,7 +154,7 @@ def test_transverse_gravity_stratifies_the_mixture(theory):
     (lambda d: d["closures"].update(mixture_theory="jenkins_richman"), "closures.mixture_theory"),
     (lambda d: d["closures"].update(mixture_diffusion_terms=3), "closures.mixture_diffusion_terms"),
     (lambda d: d["solver"].update(model="fully_developed_1d"), "solver.model"),
-    (lambda d: d["geometry"].update(side_wall_gap="20 mm"), "geometry.side_wall_gap"),
+    (lambda d: d.update(gas={"preset": "air", "pressure": "1 atm", "temperature": "293 K"}), "gas"),
     (lambda d: d.update(particles={"diameter": "2 mm", "density": "1 g/cm^3", "restitution": 0.9}), "particles"),
 ])
 def test_bad_mixture_inputs_raise_scene_errors(change, field):

@@ -1,0 +1,134 @@
+"""Planes of imposed state: u and T given at a bounding node instead of a wall condition.
+
+Thesis §3.2.3, Fig. 3.11: to test the segregation theory without the walls' influence, the
+flow in an interior region (0.1 ≤ y/Y ≤ 0.55 of a wide cell) is solved with "the values of
+u and T measured in the simulations at y/Y = 0.1 and 0.55" imposed there. A bounding wall
+whose ``imposed_fluctuation_velocity`` is not None (:class:`granulex.base.Wall`; the
+registered wall type ``imposed_state``) is such a plane.
+
+One mechanism for every 1-D model that assembles its balances as the vertex-centred
+finite volumes of :class:`granulex.model.Model` (the single-species model and
+:class:`granulex.mixture_model.BinaryMixtureModel`):
+
+* the plane has no flux model: the state is built with zero wall stress and energy flux
+  there, so the end rows of the momentum and energy balances are the half-cell balances
+  R* without the flux through the plane;
+* :meth:`ImposedPlanes.recover_stress` takes the stress through the plane from the
+  momentum half cell (R_u = 0 ⇔ r²τ = ±R*_u) and rebuilds the end node's shear production
+  with it (so the production there is the same second-order mean as at a wall);
+* :meth:`ImposedPlanes.impose` takes the energy flux through the plane from the energy
+  half cell (r Q = −R*_T, positive into the flow) and replaces the two end rows by the
+  Dirichlet rows u = u_plane, ln T = ln T_plane.
+
+The interior rows are those of a full cell, so the solution between two planes given the
+u and T of a full-cell solution at two of its nodes (and the mean loading between them)
+reproduces that solution on those nodes; and because the plane fluxes are the half-cell
+residuals, the fluctuation-energy budget still telescopes to round-off.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import SceneError
+
+
+def is_plane(wall) -> bool:
+    return getattr(wall, "imposed_fluctuation_velocity", None) is not None
+
+
+def check_planes(problem) -> None:
+    """Reject imposed planes in a scene where they make no sense (a SceneError naming the field)."""
+    names = problem.wall_names
+    planes = [k for k, w in enumerate(problem.walls) if is_plane(w)]
+    if not planes:
+        return
+    field = f"walls.{names[planes[0]]}.type"
+    if problem.metric != "planar":
+        raise SceneError(field, "imposed_state", "a wall condition: imposed planes are implemented for the "
+                                                 "rectilinear channel (geometry.type = 'channel'), not an annulus")
+    if problem.has_gas:
+        raise SceneError(field, "imposed_state", "a wall condition: imposed planes are implemented for dry flows "
+                                                 "(the gas velocity would need its own value at the plane)")
+    if any(is_plane(w) for w in problem.side_walls):
+        raise SceneError("walls.front.type", "imposed_state", "a flat side wall (a plane of imposed state can "
+                                                              "only bound the flow in y)")
+
+
+class ImposedPlanes:
+    """The imposed planes of a model's problem (none, one or two), see the module docstring.
+
+    ``r`` holds the metric factor at the nodes (ones in a channel): the momentum flux at a
+    node is r²τ and the heat flux r q, as in :class:`granulex.model.Model`.
+    """
+
+    def __init__(self, problem, r):
+        self.planes = []  # (k, node, u/U, ln(T/U²))
+        for k, wall in enumerate(problem.walls):
+            if is_plane(wall):
+                w = wall.imposed_fluctuation_velocity / problem.scales["U_m_per_s"]
+                self.planes.append((k, (0, -1)[k], float(problem.wall_speeds[k]), 2.0 * math.log(w)))
+        self.r_end = (float(r[0]), float(r[-1]))
+
+    def __bool__(self):
+        return bool(self.planes)
+
+    # ------------------------------------------------------------------ guesses
+    def guess(self, xi, u, T0):
+        """A first guess that meets the planes: u linear between the end speeds (no slip at a
+        plane) and T the geometric mean of the imposed temperatures."""
+        if not self.planes:
+            return u, T0
+        a, b = u[0], u[-1]
+        for k, _, u_plane, _ in self.planes:
+            a, b = (u_plane, b) if k == 0 else (a, u_plane)
+        if len(self.planes) == 2:
+            u = a + (b - a) * xi
+        else:  # one plane: shift the wall-driven guess to meet it
+            u = u + (a - u[0] if self.planes[0][0] == 0 else b - u[-1])
+        return u, float(np.exp(np.mean([lnT for *_, lnT in self.planes])))
+
+    # ------------------------------------------------------------------ residual hooks
+    def recover_stress(self, s, R_u):
+        """Stress through each plane from its momentum half cell, R_u assembled with zero plane
+        stress: row 0 is F_½ − r₀²τ₀ + … and row n is r_H²τ_H − F_{n−½} + …; updates
+        ``s.tau_wall``, ``s.stress_ratio`` (τ/P, signed as at a wall) and the shear production."""
+        if not self.planes:
+            return
+        from .model import nodal_shear_production  # local: the model imports this module
+
+        tau, ratio = list(s.tau_wall), list(s.stress_ratio)
+        for k, node, *_ in self.planes:
+            r2 = self.r_end[k] ** 2
+            tau[k] = R_u[..., node] / r2 if k == 0 else -R_u[..., node] / r2
+            ratio[k] = (-tau[k] if k == 0 else tau[k]) / s.P[..., node]
+        s.tau_wall, s.stress_ratio = tuple(tau), tuple(ratio)
+        s.shear_production = nodal_shear_production(s.eta, s.eta_face, s.shear_face, s.tau_wall)
+
+    def impose(self, s, R_u, R_T):
+        """Energy flux through each plane from its energy half cell (R_T assembled with zero
+        plane flux: r Q = −R*_T at either end, Q > 0 into the flow), stored in ``s.Q_wall``
+        and ``s.energy_flux`` (Q/(P√T)); returns R_u, R_T with the plane rows replaced by
+        u = u_plane and ln T = ln T_plane."""
+        if not self.planes:
+            return R_u, R_T
+        R_u, R_T = np.array(R_u, copy=True), np.array(R_T, copy=True)
+        Q = list(s.Q_wall)
+        flux = list(getattr(s, "energy_flux", s.Q_wall))
+        for k, node, u_plane, lnT_plane in self.planes:
+            Q[k] = -R_T[..., node] / self.r_end[k]
+            flux[k] = Q[k] / (s.P[..., node] * s.w[..., node])
+            R_u[..., node] = s.u[..., node] - u_plane
+            R_T[..., node] = np.log(s.T[..., node]) - lnT_plane
+        s.Q_wall, s.energy_flux = tuple(Q), tuple(flux)
+        return R_u, R_T
+
+    def algebraic_rows(self, mass, nf: int, fields=(0, 1)):
+        """Zero the pseudo-transient mass of the Dirichlet rows (u and ln T of a plane node)."""
+        if self.planes:
+            m = mass.reshape(-1, nf)
+            for _, node, *_ in self.planes:
+                m[node, list(fields)] = 0.0
+        return mass
