@@ -451,7 +451,8 @@ class BinaryMixtureModel(Model):
         nbar = self.n_bar
         extra = {"nu_A": np.real(s.nu_A), "nu_B": np.real(s.nu_B),
                  "phi_A": nA / n_total / (nbar["A"] / nbar["total"]),
-                 "phi_B": nB / n_total / (nbar["B"] / nbar["total"])}
+                 "phi_B": nB / n_total / (nbar["B"] / nbar["total"]),
+                 "number_fraction_A": nA / n_total, "number_fraction_B": nB / n_total}
         nu = np.real(s.nu)
         warnings = self.theory.check_validity(nu=nu, e_eff=min(self.theory.e_eff.values()))
         cyl = pb.metric == "cylindrical"
@@ -467,27 +468,56 @@ class BinaryMixtureModel(Model):
                                                 for i in SPECIES},
                 "species_mean_number_density_target": {i: self.n_bar[i] for i in SPECIES}}
 
-    SEGREGATION_STEPS = (0.0, 0.25, 0.5, 0.75, 1.0)
+    HOMOTOPY_FIRST_STEP = 0.25
+    HOMOTOPY_MIN_STEP = 1e-3
+    PACKED = 0.95 * NU_C  # a layer this dense means the load is close to jamming it
 
     def initial_guess(self):
-        """A uniform mixture, then Newton along a homotopy that switches the composition
-        gradient and the transverse gravity on in steps (strong segregation or stratification
-        from a uniform guess can lead Newton into a wrong valley); the last converged step is
-        the guess (the crude one if none converges)."""
+        """A uniform mixture, then Newton along a homotopy s: 0 → 1 that switches the
+        composition gradient and the transverse load on together (s·dx/dy, s·g or s·u²/r), with step
+        control (grow after success, halve after failure): strong segregation or stratification
+        from a uniform guess can lead Newton into a wrong valley. Returns the state at s = 1,
+        or the last converged one for the solver to continue from. If the homotopy stalls
+        with a layer near ν_c, the load packs the mixture: no collisional steady state is
+        reached, and that is the error (where it happens, and how dense the layer is)."""
         from .errors import ConvergenceError
         from .solver import newton  # local: the solver imports the model layer
 
         z = self._uniform_guess()
+        s_done, step, history = None, self.HOMOTOPY_FIRST_STEP, []
         try:
-            for scale in self.SEGREGATION_STEPS:
-                self.segregation_scale = self.curvature_scale = scale
-                self.g = scale * self.g_target
-                z, _ = newton(self, z, 1e-8, 40)
-        except ConvergenceError:
-            pass
+            while s_done is None or s_done < 1.0:
+                s = 0.0 if s_done is None else min(1.0, s_done + step)
+                self.segregation_scale = self.curvature_scale = s
+                self.g = s * self.g_target
+                try:
+                    z, hist = newton(self, z, 1e-8, 40)
+                except ConvergenceError as err:
+                    history += err.residual_history
+                    step *= 0.5
+                    if s_done is None or step < self.HOMOTOPY_MIN_STEP:
+                        break
+                    continue
+                history += hist
+                s_done, step = s, min(0.5, 1.5 * step)
         finally:
             self.segregation_scale, self.curvature_scale, self.g = 1.0, 1.0, self.g_target
+        if s_done is not None and s_done < 1.0 and (self.g_target or self.problem.metric == "cylindrical"):
+            nu = np.real(self.state(z).nu)
+            if np.max(nu) > self.PACKED:
+                where = self.locate(int(np.argmax(nu)))
+                raise ConvergenceError(
+                    "the transverse load packs the mixture", history,
+                    f"at {self._load_reached(s_done)} a layer at {where} "
+                    f"reaches ν = {np.max(nu):.4f}, near random close packing {NU_C}: under a stronger load the "
+                    "layer jams and the collisional theory does not apply", last_iterate=z)
         return z
+
+    def _load_reached(self, s: float) -> str:
+        """How far the homotopy brought the transverse load: g r_AB/U², or the fraction of u²/r."""
+        if self.g_target:
+            return f"g r_AB/U² = {s * self.g_target:.4g} (of {self.g_target:.4g})"
+        return f"{100.0 * s:.3g}% of the centripetal load u²/r"
 
     def _uniform_guess(self):
         xi, u, _, T0 = self.shear_guess()

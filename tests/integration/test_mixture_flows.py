@@ -1,11 +1,13 @@
 """Fully developed flows of binary mixtures (thesis §3.2; granulex.mixture_model)."""
 
+import re
+
 import numpy as np
 import pytest
 
 import granulex
 from granulex.closures.mixture import no_segregation_mass_ratio
-from granulex.errors import SceneError
+from granulex.errors import ConvergenceError, SceneError
 from tests.conftest import example_dict, scene_from
 
 THEORIES = ("jenkins_mancini", "arnarson_jenkins")
@@ -135,6 +137,35 @@ def test_transverse_gravity_stratifies_the_mixture(theory):
     assert np.max(np.abs(same.profiles["phi_A"] - 1.0)) < 1e-10  # identical species do not segregate
     mixed = solve(mixture_dict(0.1, k=1.0, theory=theory, nu=0.3, gravity_number=0.002))
     assert mixed.residual <= 1e-10 and mixed.budget_closure < 1e-8
+
+
+@pytest.mark.parametrize("theory", THEORIES)
+def test_a_load_that_packs_the_bottom_is_a_typed_error_saying_where(theory):
+    """Stratification grows with g r_AB/U² until the bottom layer reaches random close
+    packing; beyond, the solver reports how far the load got and how dense the layer is."""
+    d = example_dict("binary_fig3_8")
+    d["closures"]["mixture_theory"] = theory
+    bottom = []
+    for g in (0.002, 0.005, 0.01):
+        d["flow"]["gravity_number"] = g
+        sol = granulex.solve(scene_from(d))
+        bottom.append(sol.nu[0])
+    assert np.all(np.diff(bottom) > 0) and sol.nu[0] == np.max(sol.nu)  # the load piles the grains at y = 0
+    d["flow"]["gravity_number"] = 0.02
+    with pytest.raises(ConvergenceError, match="packs the mixture") as err:
+        granulex.solve(scene_from(d))
+    reached = float(re.search(r"g r_AB/U² = ([0-9.e-]+) \(of 0.02\)", err.value.hint).group(1))
+    assert 0.01 < reached < 0.02  # beyond the load that still solves, short of the scene's
+    nu_layer = float(re.search(r"reaches ν = ([0-9.]+)", err.value.hint).group(1))
+    assert 0.95 * 0.64 < nu_layer <= 0.64 and "x/H = 0.00" in err.value.hint
+    assert err.value.residual_history and err.value.last_iterate is not None
+
+
+def test_number_fractions_are_reported_and_sum_to_one():
+    sol = solve(mixture_dict(0.2, k=1.0, X=0.3))
+    x_A, x_B = sol.profiles["number_fraction_A"], sol.profiles["number_fraction_B"]
+    assert np.allclose(x_A + x_B, 1.0, atol=1e-14)
+    assert np.allclose(x_A / 0.3, sol.profiles["phi_A"], rtol=1e-12)  # φ_i = (n_i/n)/(n̄_i/n̄)
 
 
 # ------------------------------------------------------------------ bad inputs
