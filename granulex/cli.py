@@ -14,6 +14,7 @@ from pathlib import Path
 
 from . import registry
 from .errors import ConvergenceError, GranulexError, SceneError
+from .figures import FIGURES
 from .scene import example_names, example_path, example_summary, load_scene
 from .solver import solve
 
@@ -113,7 +114,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--quick", action="store_true", help="a reduced sweep (under a minute)")
     bench.add_argument("--out", default="bench", help="output directory (default: bench/)")
     bench.set_defaults(func=_bench)
-    fig = sub.add_parser("figure", help="draw a thesis figure by number (2.2, 2.5, 2.6, 2.8, 2.9, 3.3, 3.12, B.1, B.2)")
+    fig = sub.add_parser("figure", help=f"draw a thesis figure by number ({', '.join(FIGURES)})")
     fig.add_argument("number")
     fig.add_argument("--out", help="PNG path (default figure_<number>.png)")
     fig.set_defaults(func=_figure)

@@ -43,29 +43,44 @@ def figure_3_3(path, points: int = 64):
     plt.close(fig)
 
 
-def figure_3_12(path, points: int = 64):
-    """Fig. 3.12: binary mixture (ceramic A, nitinol B) in the axisymmetric Couette cell with side
-    walls (example binary_fig3_12): u/U, √T/U and the number fractions φ_i = (n_i/n)/(n̄_i/n̄)
-    across the cell, exact (Jenkins–Mancini) and simplified (Arnarson–Jenkins) theories."""
+MIXTURE_FIGURES = {  # thesis figure -> (example scene, what the caption describes)
+    "3.8": ("binary_fig3_8", "same size, ρ_A/ρ_B = 0.5842, bumpy walls at ±U/2"),
+    "3.9": ("binary_fig3_9", "r_A/r_B = 1.25, same material"),
+    "3.10": ("binary_fig3_10", "a mixture with no segregation (3.66)"),
+    "3.11": ("binary_fig3_11", "interior 0.1 ≤ y/Y ≤ 0.55 of a wide cell, u and T imposed at its planes"),
+    "3.12": ("binary_fig3_12", "ceramic (A) and nitinol (B) in the Couette cell, side walls"),
+}
+
+
+def mixture_figure(path, number: str, points: int = 64):
+    """Figs. 3.8-3.12: a binary mixture's number fractions φ_i = (n_i/n)/(n̄_i/n̄), u/U and
+    √T/U across the cell from the bundled example of the figure, exact (Jenkins–Mancini,
+    solid) and simplified (Arnarson–Jenkins, dashed) theories. A theory that does not solve
+    the scene is named in the title (the other is still drawn)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import tomllib
 
+    from .errors import ConvergenceError
     from .scene import Scene, example_text
     from .solver import solve
 
-    d = tomllib.loads(example_text("binary_fig3_12"))
-    sols = {}
+    example, what = MIXTURE_FIGURES[number]
+    d = tomllib.loads(example_text(example))
+    sols, failed = {}, []
     for theory in ("jenkins_mancini", "arnarson_jenkins"):
         d["closures"]["mixture_theory"] = theory
-        sols[theory] = solve(Scene.from_dict(d, source="example:binary_fig3_12"), n=points)
+        try:
+            sols[theory] = solve(Scene.from_dict(d, source=f"example:{example}"), n=points)
+        except ConvergenceError:
+            failed.append(theory)
     fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.8), sharey=True)
     style = {"jenkins_mancini": ("-", "exact"), "arnarson_jenkins": ("--", "simplified")}
     for theory, sol in sols.items():
         ls, name = style[theory]
-        y = sol.x_over_H  # 0 at the inner cylinder
+        y = sol.x_over_H
         axes[0].plot(sol.profiles["phi_A"], y, "b" + ls, label=f"$\\phi_A$ {name}")
         axes[0].plot(sol.profiles["phi_B"], y, "r" + ls, label=f"$\\phi_B$ {name}")
         axes[1].plot(sol.u_over_U, y, "k" + ls, label=name)
@@ -74,11 +89,16 @@ def figure_3_12(path, points: int = 64):
         ax.set_xlabel(label)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    axes[0].set_ylabel("$(r - r_i)/H$ (inner cylinder at 0)")
-    fig.suptitle("Fig. 3.12 conditions: ceramic (A) and nitinol (B) in the Couette cell, side walls", fontsize=9)
+    annulus = d["geometry"]["type"] == "annulus"
+    axes[0].set_ylabel("$(r - r_i)/H$ (inner cylinder at 0)" if annulus else "$y/H$")
+    title = f"Fig. {number} conditions: {what}"
+    if failed:
+        title += f" ({', '.join(style[t][1] for t in failed)} theory: no steady state)"
+    fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+    return sols
 
 
 FIGURES = {
@@ -89,7 +109,11 @@ FIGURES = {
     "2.8": ("granulex.symbolic.bumpy_frictional", "figure_2_8", "bumpy frictional wall, planar flows (§2.3)"),
     "2.9": ("granulex.symbolic.bumpy_frictional", "figure_2_9", "3-D spheres at bumpy frictional walls (§2.4)"),
     "3.3": ("granulex.figures", "figure_3_3", "2-D cross section averaged over z vs the depth-averaged equations"),
-    "3.12": ("granulex.figures", "figure_3_12", "binary mixture in the axisymmetric Couette cell, both theories"),
+    "3.8": ("granulex.figures", "mixture_figure", "binary mixture, both theories: density ratio", {"number": "3.8"}),
+    "3.9": ("granulex.figures", "mixture_figure", "binary mixture, both theories: size ratio", {"number": "3.9"}),
+    "3.10": ("granulex.figures", "mixture_figure", "binary mixture, both theories: no segregation", {"number": "3.10"}),
+    "3.11": ("granulex.figures", "mixture_figure", "binary mixture, both theories: imposed planes", {"number": "3.11"}),
+    "3.12": ("granulex.figures", "mixture_figure", "binary mixture, both theories: Couette cell", {"number": "3.12"}),
     "B.1": ("granulex.symbolic.flat", "figure_B_1", "flat walls, Appendix B"),
     "B.2": ("granulex.symbolic.flat", "figure_B_2", "flat walls, Appendix B"),
 }
@@ -101,7 +125,7 @@ def figure(number: str, path=None) -> Path:
         close = difflib.get_close_matches(number, list(FIGURES), n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise SceneError("figure", number, f"one of {', '.join(FIGURES)}{hint}")
-    module, func, _ = FIGURES[number]
+    module, func, _, *kwargs = FIGURES[number]
     out = Path(path or f"figure_{number.replace('.', '_')}.png")
-    getattr(importlib.import_module(module), func)(out)
+    getattr(importlib.import_module(module), func)(out, **(kwargs[0] if kwargs else {}))
     return out

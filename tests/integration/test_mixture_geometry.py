@@ -255,3 +255,21 @@ def test_per_species_side_walls():
     assert front.equivalent.restitution == pytest.approx(0.5 * (0.96 + 0.995))  # n̄_A/n̄ = 0.5
     inner = scene.walls["inner"]
     assert [w.friction_part.tangential_restitution for w in inner.species] == [0.2, 0.68]  # bumpy, frictional
+
+
+def test_every_mixture_figure_draws_both_theories_from_its_example(tmp_path):
+    """`granulex figure 3.8` … `3.12`: one mechanism, the figure's bundled example, both theories."""
+    from granulex.figures import FIGURES, MIXTURE_FIGURES, figure, mixture_figure
+
+    assert set(MIXTURE_FIGURES) <= set(FIGURES)
+    for number in MIXTURE_FIGURES:
+        out = figure(number, tmp_path / f"{number}.png")
+        assert out.stat().st_size > 10_000  # a drawn PNG, not an empty canvas
+    spread = {}
+    for number in ("3.8", "3.10"):
+        sols = mixture_figure(tmp_path / "x.png", number, points=32)
+        assert set(sols) == {"jenkins_mancini", "arnarson_jenkins"}
+        spread[number] = max(np.max(np.abs(sol.profiles["phi_A"] - 1.0)) for sol in sols.values())
+    # Fig. 3.10's printed (rounded) radii and density ratio sit near, not on, the no-segregation
+    # ratio (3.66): an order of magnitude less segregation than the density-ratio mixture of Fig. 3.8
+    assert spread["3.10"] < 0.1 * spread["3.8"]
