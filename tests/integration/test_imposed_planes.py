@@ -14,7 +14,7 @@ import pytest
 import granulex
 from granulex.errors import SceneError
 from granulex.model import problem_from_scene
-from tests.conftest import example_dict, scene_from
+from tests.conftest import assert_scene_error, example_dict, scene_from
 
 NEWTON = 1e-8  # same discrete equations on the same nodes: agreement to the solver tolerance
 J, K = 8, 48  # plane nodes in a full cell of 64 intervals (both grids of the sub-problem coincide with it)
@@ -221,9 +221,7 @@ def _plane(d, name="bottom", **changes):
 def test_bad_plane_inputs_raise_scene_errors(change, field, mixture):
     d = symmetric_planes_dict(mixture)
     change(d)
-    with pytest.raises(SceneError) as err:
-        scene_from(d)
-    assert err.value.field == field
+    assert_scene_error(d, field, exact=True)
 
 
 @pytest.mark.parametrize("change, field", [
@@ -234,9 +232,7 @@ def test_bad_plane_inputs_raise_scene_errors(change, field, mixture):
 def test_planes_in_unsupported_scenes_raise_scene_errors(change, field):
     d = symmetric_planes_dict()
     change(d)
-    with pytest.raises(SceneError) as err:
-        granulex.solve(scene_from(d))
-    assert err.value.field == field
+    assert_scene_error(d, field, build=lambda d: granulex.solve(scene_from(d)), exact=True)
 
 
 def test_planes_in_an_annulus_or_the_cross_section_model_raise_scene_errors():

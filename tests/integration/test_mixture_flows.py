@@ -8,7 +8,7 @@ import pytest
 import granulex
 from granulex.closures.mixture import no_segregation_mass_ratio
 from granulex.errors import ConvergenceError, SceneError
-from tests.conftest import example_dict, scene_from
+from tests.conftest import assert_scene_error, example_dict, scene_from
 
 THEORIES = ("jenkins_mancini", "arnarson_jenkins")
 
@@ -191,9 +191,7 @@ def test_number_fractions_are_reported_and_sum_to_one():
 def test_bad_mixture_inputs_raise_scene_errors(change, field):
     d = example_dict("binary_fig3_8")
     change(d)
-    with pytest.raises(SceneError) as err:
-        scene_from(d)
-    assert err.value.field.startswith(field)
+    assert_scene_error(d, field)
 
 
 def test_single_species_scenes_reject_mixture_options():

@@ -7,9 +7,8 @@ import numpy as np
 import pytest
 
 import granulex
-from granulex.errors import SceneError
 from granulex.model import problem_from_scene
-from tests.conftest import example_dict, scene_from
+from tests.conftest import assert_scene_error, example_dict, scene_from
 
 THEORIES = ("jenkins_mancini", "arnarson_jenkins")
 IMPACT = ("restitution", "friction", "tangential_restitution")
@@ -242,9 +241,7 @@ def test_fig3_12_runs_from_the_cli_with_both_theories(tmp_path):
 def test_bad_couette_mixture_inputs_raise_scene_errors(change, field):
     d = example_dict("binary_fig3_12")
     change(d)
-    with pytest.raises(SceneError) as err:
-        scene_from(d)
-    assert err.value.field.startswith(field)
+    assert_scene_error(d, field)
 
 
 def test_per_species_side_walls():
