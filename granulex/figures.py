@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import difflib
 import importlib
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -41,6 +42,78 @@ def figure_3_3(path, points: int = 64):
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+GAS_FIGURES = {  # thesis figure -> (what, [(label, example, St', Re', solver.continuation)], draw ν too)
+    "4.3": ("St' = 100 … 5 at Re' = 0.1, on the branch from the dry limit (continuation 'stokes')",
+            [(f"St' = {St:g}", "gas_fig4_3_st100", St, None, "stokes") for St in (100, 50, 40, 30, 20, 15, 10, 5)],
+            False),
+    "4.7": ("Re' = 0.1 … 10 at St' = 100",
+            [(f"Re' = {Re:g}", "gas_fig4_3_st100", None, Re, "auto") for Re in (0.1, 0.5, 1, 2, 10)], False),
+    "4.10": ("ν̄ = 0.1 … 0.4 at St' = 30, Re' = 0.1",
+             [(f"ν̄ = 0.{k}", f"gas_fig4_10_nu0p{k}", None, None, "auto") for k in (1, 2, 3, 4)], True),
+    "4.11": ("Y'/σ = 6, 8, 12 at St' = 20, Re' = 0.1",
+             [("Y'/σ = 6", "gas_fig4_11_y6", None, None, "auto"), ("Y'/σ = 8", "gas_fig4_11_y8", None, None, "auto"),
+              ("Y'/σ = 12", "gas_fig4_5", None, None, "auto")], True),
+}
+
+
+def gas_figure(path, number: str, points: int = 64):
+    """Figs. 4.3, 4.7, 4.10, 4.11: the granular temperature 2T^½/(Γσ), Γ = U/Y' (and ν for
+    4.10-4.11) across the channel for the thesis's sweeps, from the bundled gas examples moved
+    to each St', Re' by :func:`granulex.gas.scene_with_groups`. A case without a steady
+    state (e.g. St' = 5 on the branch from the dry limit) is listed in the title, the others
+    are drawn. Returns {label: Solution or the ConvergenceError}."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import warnings
+
+    import attrs
+    import matplotlib.pyplot as plt
+
+    from .errors import ConvergenceError
+    from .gas import ClosureValidityWarning, scene_with_groups
+    from .model import problem_from_scene
+    from .scene import load_scene
+    from .solver import solve
+
+    what, cases, with_nu = GAS_FIGURES[number]
+    fig, axes = plt.subplots(1, 2 if with_nu else 1, figsize=(8.4 if with_nu else 4.8, 3.8), squeeze=False)
+    out, failed = {}, []
+    for label, example, St, Re, continuation in cases:
+        scene = load_scene(example)
+        if St is not None or Re is not None:
+            scene = scene_with_groups(scene, St_prime=St, Re_prime=Re)
+        scene = scene.evolve(solver=attrs.evolve(scene.solver, continuation=continuation))
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", ClosureValidityWarning)  # the solution records them
+                sol = solve(scene, n=points)
+        except ConvergenceError as err:
+            out[label] = err
+            failed.append(label)
+            continue
+        out[label] = sol
+        Y = problem_from_scene(scene).Y_prime  # Γσ = Uσ/Y'
+        axes[0, 0].plot(2.0 * Y * sol.sqrtT_over_U, sol.x_over_H, label=label)
+        if with_nu:
+            axes[0, 1].plot(sol.nu, sol.x_over_H, label=label)
+    axes[0, 0].set_xlabel("$2T^{1/2}/(\\Gamma\\sigma)$")
+    if with_nu:
+        axes[0, 1].set_xlabel("$\\nu$")
+    for ax in axes[0]:
+        ax.set_ylabel("$y/H$")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    title = textwrap.fill(f"Fig. {number} conditions: {what}", 60 if not with_nu else 110)
+    if failed:
+        title += f"\nno steady state: {', '.join(failed)}"
+    fig.suptitle(title, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return out
 
 
 MIXTURE_FIGURES = {  # thesis figure -> (example scene, what the caption describes)
@@ -114,6 +187,11 @@ FIGURES = {
     "3.10": ("granulex.figures", "mixture_figure", "binary mixture, both theories: no segregation", {"number": "3.10"}),
     "3.11": ("granulex.figures", "mixture_figure", "binary mixture, both theories: imposed planes", {"number": "3.11"}),
     "3.12": ("granulex.figures", "mixture_figure", "binary mixture, both theories: Couette cell", {"number": "3.12"}),
+    "4.3": ("granulex.figures", "gas_figure", "gas-particle flow: granular temperature against St'", {"number": "4.3"}),
+    "4.7": ("granulex.figures", "gas_figure", "gas-particle flow: granular temperature against Re'", {"number": "4.7"}),
+    "4.10": ("granulex.figures", "gas_figure", "gas-particle flow: effect of the mean volume fraction",
+             {"number": "4.10"}),
+    "4.11": ("granulex.figures", "gas_figure", "gas-particle flow: effect of the channel width", {"number": "4.11"}),
     "B.1": ("granulex.symbolic.flat", "figure_B_1", "flat walls, Appendix B"),
     "B.2": ("granulex.symbolic.flat", "figure_B_2", "flat walls, Appendix B"),
 }

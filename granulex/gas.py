@@ -339,3 +339,25 @@ def gap_warnings(gas: GasPhase, sigma, granular_temperature, youngs_modulus=None
             out.append(f"grain elasticity: h_d = {h_d:.3g} m (Eq. 4.6) exceeds the lubrication cut-off"
                        f" ε_m σ = {cutoff:.3g} m (Eq. 4.4); R_diss neglects elastohydrodynamic deformation")
     return out
+
+
+def scene_with_groups(scene, St_prime: float | None = None, Re_prime: float | None = None):
+    """The gas scene ``scene`` moved to the groups St', Re' of (4.24)-(4.25) by the inputs
+    a Lattice-Boltzmann sweep changes (Figs. 4.3, 4.7): with the gas, σ and the channel
+    fixed (so ε_m and Y'/σ are kept), Re' = ρ_g σ²U/(4µ_g Y') ∝ U sets the wall speeds and
+    St' = ρ_s σ²U/(18µ_g Y') ∝ ρ_s U then sets the particle density."""
+    from attrs import evolve
+
+    from .model import problem_from_scene  # local: the model layer imports this module
+
+    if scene.gas is None:
+        raise SceneError("gas", MISSING, "a [gas] table: St' and Re' are groups of the gas-particle flow")
+    for name, value in (("St_prime", St_prime), ("Re_prime", Re_prime)):
+        if value is not None and not value > 0:
+            raise SceneError(name, value, "a positive number")
+    pb = problem_from_scene(scene)
+    speed = Re_prime / pb.Re_prime if Re_prime is not None else 1.0
+    density = (St_prime / pb.St_prime if St_prime is not None else 1.0) / speed
+    particles = evolve(scene.particles, density=scene.particles.density * density)
+    velocities = {name: v * speed for name, v in scene.wall_velocities.items()}
+    return scene.evolve(particles=particles, wall_velocities=velocities)

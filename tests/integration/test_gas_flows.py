@@ -2,13 +2,14 @@
 
 import warnings
 
+import attrs
 import numpy as np
 import pytest
 
 import granulex
 from granulex import effects, registry
 from granulex.errors import ConvergenceError, SceneError, UnknownNameError
-from granulex.gas import ClosureValidityWarning
+from granulex.gas import ClosureValidityWarning, scene_with_groups
 from granulex.model import problem_from_scene
 from granulex.solver import solve_problem
 from tests.conftest import example_dict, scene_from
@@ -24,9 +25,10 @@ def with_gas(name="symmetric_couette", **gas):
 
 
 def solve(d, n=64):
+    """Solve a scene, or a scene dict."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ClosureValidityWarning)
-        return granulex.solve(scene_from(d), n=n)
+        return granulex.solve(scene_from(d) if isinstance(d, dict) else d, n=n)
 
 
 def summarise(d, n=64):
@@ -122,21 +124,13 @@ def test_identical_walls_without_pressure_gradient():
 
 
 def _scene(key, v, continuation="auto"):
-    """gas_fig4_3_st100 (St' = 100, Re' = 0.1) with St' or Re' set to v."""
-    base = example_dict("gas_fig4_3_st100")
-    rho_s = 5418.38
-    d = example_dict("gas_fig4_3_st100")
-    d["solver"] = {"continuation": continuation}
-    if key == "St_prime":  # St' ∝ ρ_s at fixed Re'
-        d["particles"]["density"] = f"{rho_s * v / 100.0} kg/m^3"
-    else:  # Re' ∝ U at fixed ε_m; ρ_s ∝ 1/U keeps St'
-        f = v / 0.1
-        d["particles"]["density"] = f"{rho_s / f} kg/m^3"
-        for wall in ("bottom", "top"):
-            speed = float(base["walls"][wall]["velocity"].split()[0])
-            d["walls"][wall]["velocity"] = f"{speed * f} m/s"
-    assert getattr(problem_from_scene(scene_from(d)), key) == pytest.approx(v, rel=1e-4)
-    return d
+    """gas_fig4_3_st100 (St' = 100, Re' = 0.1) with St' or Re' set to v (granulex.gas.scene_with_groups)."""
+    scene = scene_with_groups(granulex.load_scene("gas_fig4_3_st100"), **{key: v})
+    scene = scene.evolve(solver=attrs.evolve(scene.solver, continuation=continuation))
+    pb = problem_from_scene(scene)
+    assert getattr(pb, key) == pytest.approx(v, rel=1e-12)
+    assert pb.eps_m == pytest.approx(0.01, rel=1e-5) and pb.Y_prime == pytest.approx(12.0, rel=1e-5)
+    return scene
 
 
 def _sweep(key, values, continuation="auto"):
@@ -177,9 +171,23 @@ def test_temperature_falls_with_decreasing_stokes_number_on_the_branch_from_the_
     assert np.ptp(uniform) < 0.5 * uniform.mean() < np.ptp(w[-1])
 
 
+def test_scene_with_groups_keeps_the_other_groups_and_rejects_bad_requests():
+    base = granulex.load_scene("gas_fig4_3_st100")
+    pb0 = problem_from_scene(base)
+    pb = problem_from_scene(scene_with_groups(base, St_prime=20.0, Re_prime=2.0))
+    assert (pb.St_prime, pb.Re_prime) == (pytest.approx(20.0, rel=1e-12), pytest.approx(2.0, rel=1e-12))
+    assert pb.eps_m == pb0.eps_m and pb.H == pb0.H and pb.nu_bar == pb0.nu_bar
+    with pytest.raises(SceneError) as err:
+        scene_with_groups(base, St_prime=-5.0)
+    assert err.value.field == "St_prime"
+    with pytest.raises(SceneError) as err:
+        scene_with_groups(granulex.load_scene("symmetric_couette"), Re_prime=1.0)
+    assert err.value.field == "gas"
+
+
 def test_stokes_continuation_is_a_validated_solver_option():
-    d = _scene("St_prime", 50.0, continuation="stokes")
-    d["solver"]["continuation"] = "stoke"
+    d = example_dict("gas_fig4_3_st100")
+    d["solver"] = {"continuation": "stoke"}
     with pytest.raises(SceneError) as err:
         scene_from(d)
     assert err.value.field == "solver.continuation"
@@ -373,3 +381,14 @@ def test_a_wide_channel_approaches_simple_shear_in_its_core():
     # at 320σ less than half the walls' share reaches the centre
     assert deviation[-2] / deviation[-1] > 3.0  # first order would give 2
     assert deviation[-1] < 0.5 * supply[-1] and deviation[-1] < 0.02
+
+
+def test_gas_sweep_figures_are_registered_and_draw_their_cases(tmp_path):
+    """`granulex figure 4.3 | 4.7 | 4.10 | 4.11`: one mechanism over the bundled gas examples."""
+    from granulex.figures import FIGURES, GAS_FIGURES, gas_figure
+
+    assert set(GAS_FIGURES) <= set(FIGURES)
+    out = gas_figure(tmp_path / "f.png", "4.10", points=32)
+    assert (tmp_path / "f.png").stat().st_size > 10_000
+    for label, sol in out.items():  # "ν̄ = 0.k": each case carries its own mean loading
+        assert sol.nu_bar == pytest.approx(float(label.split("= ")[1]), abs=1e-10)
