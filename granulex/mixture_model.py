@@ -514,10 +514,10 @@ class BinaryMixtureModel(Model):
         return z
 
     def _load_reached(self, s: float) -> str:
-        """How far the homotopy brought the transverse load: g r_AB/U², or the fraction of u²/r."""
+        """How far the homotopy brought the transverse load: g r_AB/U², or its parameter s (u²/r)."""
         if self.g_target:
             return f"g r_AB/U² = {s * self.g_target:.4g} (of {self.g_target:.4g})"
-        return f"{100.0 * s:.3g}% of the centripetal load u²/r"
+        return f"s = {s:.3g} of the homotopy that switches segregation and the centripetal load u²/r on together"
 
     def _uniform_guess(self):
         xi, u, _, T0 = self.shear_guess()

@@ -116,7 +116,9 @@ class ImposedPlanes:
             return R_u, R_T
         R_u, R_T = np.array(R_u, copy=True), np.array(R_T, copy=True)
         Q = list(s.Q_wall)
-        flux = list(getattr(s, "energy_flux", s.Q_wall))
+        # Q/(P√T) at both ends (a wall's entry is kept; a state without it gets it from Q)
+        flux = list(getattr(s, "energy_flux", None) or
+                    (Q_k / (s.P[..., node] * s.w[..., node]) for Q_k, node in zip(s.Q_wall, (0, -1))))
         for k, node, u_plane, lnT_plane in self.planes:
             Q[k] = -R_T[..., node] / self.r_end[k]
             flux[k] = Q[k] / (s.P[..., node] * s.w[..., node])
