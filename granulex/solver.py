@@ -131,19 +131,20 @@ CONTINUATIONS = ("auto", "stokes")  # values of solver.continuation
 RECIPROCAL = ("St",)  # parameters continued in their reciprocal (µ_g and ρ_g ∝ 1/St at fixed Re)
 
 
-def _easy_problem_parameters(problem: Problem, mode: str = "auto") -> dict:
+def _easy_problem_parameters(problem: Problem, mode: str = "auto", St_start: float | None = None) -> dict:
     """Values of the parameters that make a scene hard, moved to where Newton converges
     from the default guess: no body force (unless it is the only drive), moderate loading,
     weak dissipation, narrow gap.
 
     ``mode = "stokes"`` (gas scenes) moves the Stokes number alone, to St' = 100 (4.25),
     where the gas terms are O(1/St') and Newton reaches the dry-like solution; the rest of
-    the scene is kept, so that the continuation follows the branch connected to St → ∞."""
+    the scene is kept, so that the continuation follows the branch connected to St → ∞.
+    ``St_start`` starts it from another Stokes number instead (:func:`_nearby_stokes_start`)."""
     if mode == "stokes":
         if not problem.has_gas:
             raise SceneError("solver.continuation", mode, "a scene with a [gas] table (continuation in the Stokes "
                                                           "number), or 'auto'")
-        return {"St": max(problem.St, EASY["St_prime"] * problem.Y_prime / problem.H)}
+        return {"St": St_start if St_start is not None else _dry_like_stokes(problem)}
     if mode != "auto":
         raise SceneError("solver.continuation", mode, f"one of {', '.join(map(repr, CONTINUATIONS))}")
     lo, hi = EASY["nu_bar"]
@@ -158,6 +159,31 @@ def _easy_problem_parameters(problem: Problem, mode: str = "auto") -> dict:
     return easy
 
 
+def _dry_like_stokes(problem: Problem) -> float:
+    """St at St' = 100 (4.25), or the scene's if larger: the gas terms are O(1/St') there."""
+    return max(problem.St, EASY["St_prime"] * problem.Y_prime / problem.H)
+
+
+STOKES_LADDER = 1.5  # ratio between the Stokes numbers tried as starts of the gas fallback
+
+
+def _nearby_stokes_start(problem: Problem, model_cls, grid, tol: float, max_iter: int):
+    """The smallest St = St_scene·1.5^k (k = 1, 2, …, up to St' = 100) at which Newton from
+    the default guess converges, or None. A gas–grain flow at small St' can have several
+    branches and Newton may reach none of them from the default guess; the nearest solvable
+    Stokes number is where its own default-guess branch is continued from."""
+    St, top = problem.St, _dry_like_stokes(problem)
+    while St < top:
+        St = min(STOKES_LADDER * St, top)
+        model = model_cls(problem.with_(St=St), *grid)
+        try:
+            _newton_with_restarts(model, model.initial_guess(), tol, max_iter, True, [])
+        except ConvergenceError:
+            continue
+        return St
+    return None
+
+
 def _blend(easy, target, lam, reciprocal: bool = False):
     if isinstance(easy, tuple):
         return tuple(e + lam * (t - e) for e, t in zip(easy, target))
@@ -166,14 +192,15 @@ def _blend(easy, target, lam, reciprocal: bool = False):
     return easy + lam * (target - easy)
 
 
-def _continuation(problem: Problem, model_cls, grid, tol: float, max_iter: int, path: list, mode: str = "auto"):
+def _continuation(problem: Problem, model_cls, grid, tol: float, max_iter: int, path: list, mode: str = "auto",
+                  St_start: float | None = None):
     """Natural-parameter continuation from an easy problem to the scene, λ: 0 → 1, with
     step control (grow after success, halve after failure); records the path it took.
 
     ``mode`` selects the easy problem (:func:`_easy_problem_parameters`). With "stokes" the
     start, St' = 100, is solved as any scene (Newton, restarts, pseudo-transient, "auto"
     continuation), and λ scales µ_g and ρ_g together (Re, ε_m fixed) down to the scene's."""
-    easy = _easy_problem_parameters(problem, mode)
+    easy = _easy_problem_parameters(problem, mode, St_start)
     target = {k: getattr(problem, k) for k in easy}
     moving = {k for k in easy if easy[k] != target[k]}
     if not moving and mode == "auto":
@@ -387,7 +414,17 @@ def solve_problem(problem: Problem, n, tol: float = 1e-10, max_iter: int = 60, g
         except ConvergenceError as transient:
             try:
                 z, hist = _continuation(problem, model_cls, grid, tol, max_iter, path)
-            except ConvergenceError as err:
+            except ConvergenceError as first:
+                err = first
+                St_start = _nearby_stokes_start(problem, model_cls, grid, tol, max_iter) if problem.has_gas else None
+                if St_start is not None:  # a gas scene: continue in St from the nearest solvable St'
+                    try:
+                        z, hist = _continuation(problem, model_cls, grid, tol, max_iter, path, "stokes", St_start)
+                    except ConvergenceError as gas_err:
+                        err = gas_err
+                    else:
+                        _check_physical(model, z, hist)
+                        return model, z, hist, path
                 hint = _best_hint(model, direct.last_iterate, transient.last_iterate, err.last_iterate)
                 if err.hint and err.hint != FALLBACK_HINT:
                     hint = err.hint

@@ -392,3 +392,15 @@ def test_gas_sweep_figures_are_registered_and_draw_their_cases(tmp_path):
     assert (tmp_path / "f.png").stat().st_size > 10_000
     for label, sol in out.items():  # "ν̄ = 0.k": each case carries its own mean loading
         assert sol.nu_bar == pytest.approx(float(label.split("= ")[1]), abs=1e-10)
+
+
+def test_a_gas_scene_newton_cannot_start_is_continued_from_the_nearest_solvable_stokes_number():
+    """St' = 3 in the Fig. 4.5 channel: Newton, pseudo-transient and the dry-parameter
+    continuation fail from the default guess; the solver then starts at the nearest larger
+    St'·1.5^k that Newton solves and lowers St' to the scene's (solver._nearby_stokes_start)."""
+    scene = scene_with_groups(granulex.load_scene("gas_fig4_5"), St_prime=3.0)
+    sol = solve(scene)
+    path = [p["St_prime"] for p in sol.continuation_path if "St_prime" in p]
+    assert path[0] == pytest.approx(3.0 * 1.5, rel=1e-9)  # the first rung of the ladder Newton solves
+    assert path[-1] == pytest.approx(3.0, rel=1e-9) and np.all(np.diff(path) < 0)
+    assert sol.residual <= 1e-10 and sol.budget_closure < 1e-8 and np.all(sol.nu < 0.64)

@@ -60,9 +60,9 @@ def test_the_table_spans_the_required_ranges():
     assert min(e) <= 0.5 and max(e) == 1.0
     # e = 1 with dissipative walls
     assert any(s.particles.restitution == 1.0 and s.particles.friction == 0.0
-               and any(w.bumps.restitution < 1 for w in s.bounding_walls) for s in scenes.values())
-    assert any(w.bumps.restitution >= 0.999 for s in scenes.values() for w in s.bounding_walls)
-    sin_theta = [w.bumps.sin_theta for s in scenes.values() for w in s.bounding_walls]
+               and any(getattr(w, "bumps", w).restitution < 1 for w in s.bounding_walls) for s in scenes.values())
+    assert any(getattr(w, "bumps", w).restitution >= 0.999 for s in scenes.values() for w in s.bounding_walls)
+    sin_theta = [getattr(w, "bumps", w).sin_theta for s in scenes.values() for w in s.bounding_walls]
     assert max(sin_theta) >= 0.999 and min(sin_theta) <= 0.05
     speeds = [p.wall_speeds for p in problems.values()]
     assert any(a * b < 0 for a, b in speeds), "counter-moving walls"
@@ -73,8 +73,18 @@ def test_the_table_spans_the_required_ranges():
     assert min(H) <= 3.0 + 1e-9 and max(H) >= 200.0 - 1e-9
     annuli = [p for p in problems.values() if p.metric == "cylindrical"]
     assert max(p.H / p.R_bar for p in annuli) >= 1 / 3 - 1e-9
-    assert max(w.friction for s in scenes.values() for w in s.side_walls) >= 0.5
+    assert max(getattr(w, "equivalent", w).friction for s in scenes.values() for w in s.side_walls) >= 0.5
     assert any(not s.side_walls for s in scenes.values()) and any(s.side_walls for s in scenes.values())
+    # binary mixtures (§3.2): a size ratio of 2, a trace species, both theories, the Couette cell
+    mixtures = {n: s.mixture for n, s in scenes.items() if s.mixture is not None}
+    assert max(m.theory.size_ratio for m in mixtures.values()) >= 2.0
+    assert min(min(m.number_fraction_A, 1 - m.number_fraction_A) for m in mixtures.values()) <= 0.01
+    assert {m.theory.name for m in mixtures.values()} == {"jenkins_mancini", "arnarson_jenkins"}
+    assert any(problems[n].metric == "cylindrical" for n in mixtures)
+    # gas (Chapter 4): St' down to 1, Re' up to 50, ν̄ from 0.05 to 0.5
+    gas = [p for p in problems.values() if p.has_gas]
+    assert min(p.St_prime for p in gas) <= 1.0 + 1e-4 and max(p.Re_prime for p in gas) >= 50.0 * (1 - 1e-4)
+    assert min(p.nu_bar for p in gas) <= 0.05 and max(p.nu_bar for p in gas) >= 0.5
 
 
 def test_the_slow_cases_are_the_long_ones():
