@@ -24,6 +24,7 @@ from .errors import ConvergenceError, GranulexError, SceneError, UnknownNameErro
 from .registry import register
 from .scene import Scene, example_names, load_scene
 from .solver import solve
+from .sweep import sweep
 from .units import ureg
 
 __version__ = "0.1.0"
@@ -31,5 +32,5 @@ __version__ = "0.1.0"
 __all__ = [
     "Closure", "ConvergenceError", "EffectiveRestitution", "Geometry", "GranulexError", "Phase",
     "RadialDistribution", "Scene", "SceneError", "SolidPhase", "TransportCoefficients", "UnknownNameError",
-    "Wall", "example_names", "load_scene", "register", "solve", "ureg",
+    "Wall", "example_names", "load_scene", "register", "solve", "sweep", "ureg",
 ]

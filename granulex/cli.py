@@ -1,7 +1,8 @@
-"""Command line: ``granulex run | examples | show | verify | bench | figure``.
+"""Command line: ``granulex run | sweep | examples | show | verify | bench | figure``.
 
 Exit codes: 0 success, 2 invalid scene or usage (one line on stderr naming the field,
-the value and what was expected), 3 solver failure (one line with the final residual).
+the value and what was expected), 3 solver failure (one line with the final residual;
+for a sweep: some case failed, and every case, failed or not, is in the written table).
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ import argparse
 import json
 import shutil
 import sys
+import tomllib
 from pathlib import Path
 
 from . import registry
@@ -78,6 +80,39 @@ def _verify(args) -> int:
     return 0
 
 
+def _sweep_values(key: str, text: str) -> list:
+    """KEY=V1,V2,...: the values as TOML values (numbers, "quoted strings"), or, when they are
+    not valid TOML, as plain strings split at the commas (0.5 m/s,1 m/s)."""
+    try:
+        return tomllib.loads(f"v = [{text}]")["v"]
+    except tomllib.TOMLDecodeError:
+        return [v.strip() for v in text.split(",") if v.strip()]
+
+
+def _sweep(args) -> int:
+    from .sweep import sweep
+
+    changes = {}
+    for item in args.set:
+        key, sep, text = item.partition("=")
+        if not sep or not key.strip() or not text.strip():
+            raise SceneError("--set", item, "KEY=VALUE1,VALUE2,... (a dotted scene key and the values to sweep)")
+        changes[key.strip()] = _sweep_values(key, text)
+    result = sweep(args.scene, changes, paired=args.paired, n=args.points)
+    out = Path(args.out) if args.out else Path("granulex-out") / (Path(str(args.scene)).stem + "-sweep")
+    table = result.write(out)
+    for c in result.cases:
+        inputs = ", ".join(f"{k} = {v}" for k, v in c.parameters.items())
+        if c.solution is not None:
+            s = c.solution
+            print(f"case {c.index}: {inputs}: solved in {s.wall_time_s:.3f} s, residual {s.residual:.1e}, "
+                  f"ν̄ {s.nu_bar:.4f}, √T/U {s.sqrtT_over_U.min():.4g}-{s.sqrtT_over_U.max():.4g}")
+        else:
+            print(f"case {c.index}: {inputs}: {c.status}: {c.error}")
+    print(f"{len(result.solved)} of {len(result.cases)} cases solved; wrote {table}")
+    return 0 if not result.failed else 3
+
+
 def _figure(args) -> int:
     from .figures import figure
 
@@ -100,6 +135,15 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--rtol", type=float, help="target estimated discretisation error (grid refined to meet it)")
     run.add_argument("--points", type=int, help="grid intervals (overrides solver.points)")
     run.set_defaults(func=_run)
+    sw = sub.add_parser("sweep", help="solve a scene for every combination of swept inputs (failed cases are rows)")
+    sw.add_argument("scene")
+    sw.add_argument("--set", action="append", required=True, metavar="KEY=V1,V2,...",
+                    help='a dotted scene key and its values, e.g. flow.mean_volume_fraction=0.1,0.3 or '
+                         'walls.top.velocity="0.5 m/s","1 m/s" (repeat for more keys)')
+    sw.add_argument("--paired", action="store_true", help="take the k-th value of every key together")
+    sw.add_argument("--out", help="output directory (default granulex-out/NAME-sweep)")
+    sw.add_argument("--points", type=int, help="grid intervals (overrides solver.points)")
+    sw.set_defaults(func=_sweep)
     ex = sub.add_parser("examples", help="list bundled examples, or 'copy NAME DIR'")
     ex.add_argument("action", nargs="?", choices=["copy"])
     ex.add_argument("rest", nargs="*")

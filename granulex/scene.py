@@ -8,6 +8,8 @@ The schema is documented in docs/scenes.md.
 
 from __future__ import annotations
 
+import copy
+
 import difflib
 import tomllib
 from importlib import resources
@@ -223,16 +225,7 @@ class Scene:
 
     @classmethod
     def from_file(cls, path) -> "Scene":
-        path = Path(path)
-        try:
-            text = path.read_text()
-        except OSError as err:
-            raise SceneError("scene", str(path), f"a readable TOML file ({err.strerror})") from None
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as err:
-            raise SceneError("scene", str(path), f"valid TOML ({err})") from None
-        return cls.from_dict(data, source=str(path))
+        return cls.from_dict(_read_toml(Path(path)), source=str(path))
 
 
 def _flow_from_table(t: dict) -> FlowSpec:
@@ -388,10 +381,50 @@ def example_summary(name: str) -> str:
     return str(data.get("title", ""))
 
 
-def load_scene(name_or_path) -> Scene:
-    """A scene from a file path, or a bundled example by name."""
+def _read_toml(path: Path) -> dict:
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise SceneError("scene", str(path), f"a readable TOML file ({err.strerror})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise SceneError("scene", str(path), f"valid TOML ({err})") from None
+
+
+def scene_table(name_or_path) -> tuple[dict, str]:
+    """The plain table (what a TOML scene file holds) of a scene file or a bundled example
+    by name, and its source label; :func:`with_changes` builds variants of it."""
     p = Path(str(name_or_path))
     if p.suffix == ".toml" or p.exists():
-        return Scene.from_file(p)
-    path = example_path(str(name_or_path))
-    return Scene.from_dict(tomllib.loads(path.read_text()), source=f"example:{name_or_path}")
+        return _read_toml(p), str(p)
+    return tomllib.loads(example_text(str(name_or_path))), f"example:{name_or_path}"
+
+
+def load_scene(name_or_path) -> Scene:
+    """A scene from a file path, or a bundled example by name."""
+    table, source = scene_table(name_or_path)
+    return Scene.from_dict(table, source=source)
+
+
+def with_changes(table: dict, set_: dict | None = None, unset=()) -> dict:
+    """A copy of a scene table with dotted keys set ("walls.top.velocity" = "1 m/s"; values as
+    in a scene file; missing tables are created) and others deleted."""
+    out = copy.deepcopy(table)
+    for key, value in (set_ or {}).items():
+        *path, last = key.split(".")
+        t = out
+        for part in path:
+            t = t.setdefault(part, {})
+            if not isinstance(t, dict):
+                raise SceneError(key, value, f"a key inside a table ({part!r} is a value)")
+        t[last] = copy.deepcopy(value)
+    for key in unset:
+        *path, last = key.split(".")
+        t = out
+        for part in path:
+            t = t.get(part, {})
+        if not isinstance(t, dict) or last not in t:
+            raise SceneError(key, MISSING, "a key the scene has (to delete)")
+        del t[last]
+    return out

@@ -11,7 +11,6 @@ a hint naming a likely cause. Never NaN or inf, never another exception type.
 
 from __future__ import annotations
 
-import copy
 import math
 import time
 import tomllib
@@ -23,7 +22,7 @@ import numpy as np
 
 import granulex
 from granulex.errors import ConvergenceError
-from granulex.scene import Scene, example_text
+from granulex.scene import Scene, example_text, with_changes
 
 CASES_FILE = Path(__file__).with_name("cases.toml")
 NU_C = 0.64
@@ -48,21 +47,8 @@ class Case:
 
     def scene_dict(self) -> dict:
         """The scene of this case as a plain dict (what a TOML scene file holds)."""
-        d = tomllib.loads(example_text(self.base))
-        d["title"] = f"hard case {self.name}: {self.tests}"
-        for key, value in self.set.items():
-            *path, last = key.split(".")
-            table = d
-            for part in path:
-                table = table.setdefault(part, {})
-            table[last] = copy.deepcopy(value)
-        for key in self.unset:
-            *path, last = key.split(".")
-            table = d
-            for part in path:
-                table = table[part]
-            del table[last]
-        return d
+        base = tomllib.loads(example_text(self.base))
+        return with_changes(base, {"title": f"hard case {self.name}: {self.tests}", **self.set}, self.unset)
 
     def scene(self) -> Scene:
         return Scene.from_dict(self.scene_dict(), source=f"{CASES_FILE.name}:{self.name}")
