@@ -15,6 +15,16 @@ import numpy as np
 
 from .errors import SceneError
 
+def _save(fig, path, title: str, fontsize: int = 9):
+    """Title, lay out, write the PNG and release the figure."""
+    import matplotlib.pyplot as plt
+
+    fig.suptitle(title, fontsize=fontsize)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def figure_3_3(path, points: int = 64):
     """Fig. 3.3: side-wall-to-side-wall averages of the 2-D cross-section solution (3.18)-(3.23)
     against the depth-averaged equations (3.25)-(3.26), conditions of Fig. 3.2."""
@@ -38,10 +48,7 @@ def figure_3_3(path, points: int = 64):
     axes[0].legend(fontsize=7)
     du = np.max(np.abs(two_d.u_over_U - np.interp(two_d.x_over_H, one_d.x_over_H, one_d.u_over_U)))
     dw = np.max(np.abs(two_d.sqrtT_over_U - np.interp(two_d.x_over_H, one_d.x_over_H, one_d.sqrtT_over_U)))
-    fig.suptitle(f"Fig. 3.3 conditions: max |Δu/U| = {du:.4f}, max |Δ√T/U| = {dw:.4f}", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _save(fig, path, f"Fig. 3.3 conditions: max |Δu/U| = {du:.4f}, max |Δ√T/U| = {dw:.4f}")
 
 
 GAS_FIGURES = {  # thesis figure -> (what, [(label, example, St', Re', solver.continuation)], draw ν too)
@@ -109,10 +116,7 @@ def gas_figure(path, number: str, points: int = 64):
     title = textwrap.fill(f"Fig. {number} conditions: {what}", 60 if not with_nu else 110)
     if failed:
         title += f"\nno steady state: {', '.join(failed)}"
-    fig.suptitle(title, fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _save(fig, path, title, fontsize=8)
     return out
 
 
@@ -167,10 +171,7 @@ def mixture_figure(path, number: str, points: int = 64):
     title = f"Fig. {number} conditions: {what}"
     if failed:
         title += f" ({', '.join(style[t][1] for t in failed)} theory: no steady state)"
-    fig.suptitle(title, fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _save(fig, path, title)
     return sols
 
 
