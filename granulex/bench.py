@@ -32,6 +32,9 @@ from .solver import solve
 
 FIELDS = ("u", "w", "nu")
 ONE_D = ("rectilinear_fig3_2", "symmetric_couette", "couette_fig3_5")
+# models without a baseline of Appendix C: the default solver alone (a binary mixture, §3.2;
+# a gas-grain flow, Chapter 4), each with its scene's model
+OTHER_MODELS_1D = ("binary_fig3_8", "gas_fig4_5")
 TWO_D = ("cross_section_fig3_2",)
 TARGETS_1D = (1e-4, 1e-6)
 TARGETS_2D = (1e-3, 1e-4)
@@ -53,8 +56,8 @@ def _timed(fn, repeats: int):
     return float(np.median(times)), result, float(peak)
 
 
-def _newton_1d(problem, n):
-    sol = solve(problem, n=n)
+def _newton_1d(problem, n, model=None):
+    sol = solve(problem, n=n, model=model)
     return sol.x_over_H, {"u": sol.u_over_U, "w": sol.sqrtT_over_U, "nu": sol.nu}, True
 
 
@@ -91,10 +94,10 @@ def _adi(problem, grid):
 
 
 # ------------------------------------------------------------------ references and errors
-def reference_1d(problem, n: int):
+def reference_1d(problem, n: int, model=None):
     """Richardson extrapolation (4 f_h − f_2h)/3 of default solutions on n and n/2."""
-    x, fine, _ = _newton_1d(problem, n)
-    _, coarse, _ = _newton_1d(problem, n // 2)
+    x, fine, _ = _newton_1d(problem, n, model)
+    _, coarse, _ = _newton_1d(problem, n // 2, model)
     return x[::2], {k: (4 * fine[k][::2] - coarse[k]) / 3 for k in FIELDS}
 
 
@@ -124,12 +127,12 @@ def plan(quick: bool) -> dict:
     if quick:
         return {"repeats": 1, "newton": (16, 32, 64, 128), "picard": (16, 32, 64), "bvp": (1e-3, 1e-4, 1e-5),
                 "reference": 1024, "scenes_1d": ONE_D[:1] + ONE_D[1:2], "rtol": (1e-3, 1e-4, 1e-5), "newton_2d": ((8, 20), (16, 40)), "square_2d": (), "adi": ((8, 20),),
-                "reference_2d": (32, 80)}
+                "reference_2d": (32, 80), "other_models": OTHER_MODELS_1D}
     return {"repeats": 3, "newton": (16, 32, 64, 128, 256, 512, 1024), "picard": (16, 32, 64, 128, 256, 512, 1024),
             "bvp": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), "reference": 4096, "scenes_1d": ONE_D, "rtol": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7),
             "newton_2d": ((8, 20), (16, 40), (32, 80), (64, 160)), "square_2d": ((64, 64),),
             "adi": ((8, 20), (16, 40), (32, 80)),
-            "reference_2d": (128, 320)}
+            "reference_2d": (128, 320), "other_models": OTHER_MODELS_1D}
 
 
 def run(quick: bool = False, log=print) -> dict:
@@ -150,6 +153,15 @@ def run(quick: bool = False, log=print) -> dict:
         checks[name] = {"reference_vs_tight_solve_bvp": error_1d(x, f, ref) if ok else None}
         if name == ONE_D[0]:
             accuracy_knob = [_rtol_row(problem, rtol, ref) for rtol in p["rtol"]]
+    for name in p["other_models"]:
+        scene = load_scene(name)
+        problem, model = problem_from_scene(scene), scene.solver.model
+        ref = reference_1d(problem, p["reference"], model)
+        for n in p["newton"]:
+            row = _measure(name, "newton", lambda pb, n: _newton_1d(pb, n, model), problem, n, p["repeats"],
+                           lambda out: error_1d(out[0], out[1], ref))
+            rows.append(row)
+            log(_format_row(row))
     for name in TWO_D:
         problem = problem_from_scene(load_scene(name))
         ref = reference_2d(problem, p["reference_2d"])
