@@ -453,6 +453,16 @@ class ExactMixtureTheory(MixtureTheory):
         return self._dmu(s, *self._dP(s))
 
     # ---- species balance
+    def _species_balance_terms(self, nu_A, nu_B):
+        """What (3.46) and (3.51)-(3.52) both use: the state, n, ρ, ∂P/∂n_i, ∂μ_A/∂n_i (D.1)-(D.4)
+        and the partial-pressure factor n_A + K_AA + 2M_AB K_AB."""
+        s = self._state(nu_A, nu_B)
+        n = s["n"]
+        dPA, dPB = self._dP(s)
+        muAA, muAB = self._dmu(s, dPA, dPB)
+        return (s, n, s["ntot"], self._mass_density(n), dPA, dPB, muAA, muAB,
+                self._partial_pressure_factor(n, s["K"]))
+
     def diffusion_residual(self, nu_A, nu_B, T, dnA_dy, dnB_dy, dT_dy, dP_dy):
         """Left side of Eq. (3.46) (zero diffusion velocity), in 1/r_AB:
 
@@ -460,13 +470,8 @@ class ExactMixtureTheory(MixtureTheory):
         + (n_A/(nT)) (∂μ_A/∂n_A dn_A/dy + ∂μ_A/∂n_B dn_B/dy).
         ``dP_dy`` in ρ_ref U²/r_AB (as :meth:`pressure`), number-density gradients in r_AB⁻⁴.
         """
-        s = self._state(nu_A, nu_B)
-        n, K, ntot = s["n"], s["K"], s["ntot"]
+        s, n, ntot, rho, dPA, dPB, muAA, muAB, PAp = self._species_balance_terms(nu_A, nu_B)
         m = self.m
-        rho = self._mass_density(n)
-        dPA, dPB = self._dP(s)
-        muAA, muAB = self._dmu(s, dPA, dPB)
-        PAp = self._partial_pressure_factor(n, K)
         dP = dP_dy * 6.0 / np.pi
         return (-n["A"] * m["A"] / (ntot * rho * T) * dP + (PAp / ntot + self._KT(s)) * dT_dy / T
                 + n["A"] / ntot * (muAA * dnA_dy + muAB * dnB_dy))
@@ -479,15 +484,10 @@ class ExactMixtureTheory(MixtureTheory):
         D = det[[n/T ∂μ_A/∂n_A, n/T ∂μ_A/∂n_B], [1/T ∂P/∂n_A, 1/T ∂P/∂n_B]].
         ``gravity`` = g r_AB/U² (towards −y).
         """
-        s = self._state(nu_A, nu_B)
-        n, K, ntot = s["n"], s["K"], s["ntot"]
+        s, n, ntot, rho, PA, PB, muAA, muAB, PAp = self._species_balance_terms(nu_A, nu_B)
         m = self.m
-        rho = self._mass_density(n)
-        PA, PB = self._dP(s)
-        muAA, muAB = self._dmu(s, PA, PB)
         muAA, muAB = ntot * muAA, ntot * muAB
         D = muAA * PB - muAB * PA
-        PAp = self._partial_pressure_factor(n, K)
         b1 = n["A"] * m["A"] * gravity / ntot + (PAp / ntot + self._KT(s)) * dT_dy
         b2 = rho * gravity / ntot + self._P_over_T(s) / ntot * dT_dy
         dnA = -ntot / (D * T) * (ntot / n["A"] * PB * b1 - muAB * b2)
