@@ -367,28 +367,27 @@ class BinaryMixtureModel(Model):
             grad = self.theory.log_ratio_gradient(nuA + nuB, 0.5 * np.diff(s.lnT) / h, g / T)
         return grad if self.segregation_scale == 1.0 else self.segregation_scale * grad
 
-    def _effect_terms(self, s):
-        """What the shared effects contribute on the mixture state: the streamwise force (side-wall
-        shear Σ S/W, (3.25)/(3.32)), the named energy sources (side-wall flux Σ Q/W and the
-        production of the z-linear side-wall stress, (3.26)/(3.33) via
-        :func:`granulex.effects.side_wall_production`) and the transverse pressure gradient
+    def _effect_force(self, s):
+        """What the shared effects contribute to the mixture's momentum balances: the streamwise
+        force (side-wall shear Σ S/W, (3.25)/(3.32)) and the transverse pressure gradient
         dP/dx = −ρg (3.37), + ρu²/r (3.31) in the annulus. Sets ``s.dP_dx`` and
         ``s.body_acceleration`` = −(dP/dx)/ρ, the g of the segregation equations (3.51)-(3.52),
         (3.60)/(3.63): the centripetal acceleration u²/r replaces g (§3.2.3)."""
-        zeros = np.zeros_like(s.u)
-        force, energy = zeros, {}
-        dP = -s.rho * self.g if self.g else zeros
-        for eff in self.effects:
-            m = eff.momentum(s)
-            if m is not None:
-                force = force + m
-            energy.update(eff.energy(s))
-            grad = eff.pressure_gradient(s)
-            if grad is not None:
-                dP = dP + self.curvature_scale * grad
+        force, _, dP = self.effect_momentum_terms(s, self.curvature_scale)
+        if self.g:
+            dP = dP - s.rho * self.g
         s.dP_dx = dP
         s.body_acceleration = -dP / s.rho
-        return force, energy
+        return force
+
+    def _energy_sources(self, s) -> dict:
+        """Sources of (3.38): shear production and collisional dissipation, and the shared
+        effects' terms (side-wall flux Σ Q/W and the production of the z-linear side-wall
+        stress, (3.26)/(3.33) via :func:`granulex.effects.side_wall_production`)."""
+        terms = {"shear_production": s.shear_production, "collisional_dissipation": -s.gamma}
+        for eff in self.effects:
+            terms.update(eff.energy(s))
+        return terms
 
     # ------------------------------------------------------------------ residual
     def residual(self, z, parts: bool = False):
@@ -398,19 +397,13 @@ class BinaryMixtureModel(Model):
             if parts:
                 raise
             return np.full(z.shape, np.nan)
-        pb, h, V, H, r = self.problem, self.h, self.volume, self.problem.H, self.r
-        force, energy_terms = self._effect_terms(s)
+        pb, h, H, r = self.problem, self.h, self.problem.H, self.r
+        force = self._effect_force(s)
         if pb.Fr:
             force = force + s.rho * pb.Fr
-        # torque (r², 3.32) and energy (r, 3.33) in the annulus, as the single-species model
-        mom_flux = np.concatenate([(r[0] ** 2 * s.tau_wall[0])[..., None], s.mom_face,
-                                   (r[-1] ** 2 * s.tau_wall[1])[..., None]], axis=-1)
-        R_u = np.diff(mom_flux) + V * r**2 * force
-        self.planes.recover_stress(s, R_u)  # imposed planes (Fig. 3.11): stress from the half cell
-        heat_flux = np.concatenate([(-r[0] * s.Q_wall[0])[..., None], s.heat_face, (r[-1] * s.Q_wall[1])[..., None]],
-                                   axis=-1)
-        R_T = np.diff(heat_flux) + V * r * (s.shear_production - s.gamma + sum(energy_terms.values()))
-        R_u, R_T = self.planes.impose(s, R_u, R_T)  # ... energy flux from the half cell, Dirichlet rows
+        # (3.36), (3.38) with the torque and energy metric of the annulus, and imposed planes,
+        # as the single-species model
+        R_u, R_T, energy_terms = self.balance_rows(s, force, lambda: self._energy_sources(s))
         # (3.37)/(3.31) on each interval, at its left node; the last node holds I_A(H) = ν̄_A
         lnP = np.log(s.P)
         load = s.dP_dx / s.P
@@ -427,12 +420,7 @@ class BinaryMixtureModel(Model):
         res = self.pack(R_u / (s.P * r**2), R_T / (s.P * s.w * r), R_A, R_B, *R_I)
         if not parts:
             return res
-        budget = {f"wall_flux:{name}": float(np.real(r_ * Q)) for name, r_, Q in
-                  zip(pb.wall_names, (r[0], r[-1]), s.Q_wall)}
-        budget["shear_production"] = float(np.sum(V * r * np.real(s.shear_production)))
-        budget["collisional_dissipation"] = -float(np.sum(V * r * np.real(s.gamma)))
-        for key, term in energy_terms.items():
-            budget[key] = float(np.sum(V * r * np.real(term)))
+        budget = self.energy_budget(s, energy_terms)
         if pb.Fr:
             budget["body_force_work"] = 0.0  # the body force does no work on the fluctuations
         return res, s, budget

@@ -459,7 +459,6 @@ class Model:
     def residual(self, z, parts: bool = False):
         pb, h, r = self.problem, self.h, self.r
         s = self.state(z)
-        V = self.volume
         zeros = np.zeros_like(s.u)
 
         # sources in the equations of the extra fields first: the other hooks may use them
@@ -470,33 +469,10 @@ class Model:
                 extra_sources[f] = extra_sources[f] + src
         s.extra_sources = extra_sources
 
-        # momentum: flux divergence + sources (weighted by r² for torque in the annulus); the
-        # flux is the stress at [x = 0, faces, x = H], to which effects may add their own
-        mom_flux = np.concatenate([(r[0] ** 2 * s.tau_wall[0])[..., None], s.mom_face,
-                                   (r[-1] ** 2 * s.tau_wall[1])[..., None]], axis=-1)
-        force = zeros
-        energy_terms = {}
-        dlnP = zeros
-        for eff in self.effects:
-            m = eff.momentum(s)
-            if m is not None:
-                force = force + m
-            flux = eff.momentum_flux(s)
-            if flux is not None:
-                mom_flux = mom_flux + self.r_flux**2 * flux
-            g = eff.pressure_gradient(s)
-            if g is not None:
-                dlnP = dlnP + g / s.P
-        R_u = np.diff(mom_flux) + V * r**2 * force
-        self.planes.recover_stress(s, R_u)  # before the energy terms: the shear production uses it
-        for eff in self.effects:
-            energy_terms.update(eff.energy(s))
-
-        heat_flux = np.concatenate([(-r[0] * s.Q_wall[0])[..., None], s.heat_face, (r[-1] * s.Q_wall[1])[..., None]],
-                                   axis=-1)
-        source = sum(energy_terms.values()) if energy_terms else zeros
-        R_T = np.diff(heat_flux) + V * r * source
-        R_u, R_T = self.planes.impose(s, R_u, R_T)  # Dirichlet rows at imposed planes (Fig. 3.11)
+        force, flux_extra, dP = self.effect_momentum_terms(s)
+        dlnP = dP / s.P
+        R_u, R_T, energy_terms = self.balance_rows(
+            s, force, lambda: {k: v for eff in self.effects for k, v in eff.energy(s).items()}, flux_extra)
 
         # pressure: d ln P/dx (trapezoid) on intervals j..j+1 placed at node j; I rows at node j
         weight = s.nu * r / (pb.R_bar * pb.H)
@@ -511,12 +487,61 @@ class Model:
         res = self.pack(R_u / (s.P * r**2), R_T / (s.P * s.w * r), R_P, R_I, *R_extra)
         if not parts:
             return res
-        budget = {f"wall_flux:{name}": r_ * Q for name, r_, Q in
-                  zip(pb.wall_names, (r[0], r[-1]), s.Q_wall)}
-        for key, arr in energy_terms.items():
-            budget[key] = float(np.sum(V * r * np.real(arr)))
-        budget = {k: float(np.real(v)) for k, v in budget.items()}
-        return res, s, budget
+        return res, s, self.energy_budget(s, energy_terms)
+
+    def effect_momentum_terms(self, s, pressure_scale: float = 1.0):
+        """The effects' streamwise force per unit volume, extra streamwise stress (at
+        [x = 0, the faces, x = H], None without one) and transverse pressure gradient dP/dx
+        (times ``pressure_scale``, which a homotopy may lower)."""
+        zeros = np.zeros_like(s.u)
+        force, flux_extra, dP = zeros, None, zeros
+        for eff in self.effects:
+            m = eff.momentum(s)
+            if m is not None:
+                force = force + m
+            flux = eff.momentum_flux(s)
+            if flux is not None:
+                flux_extra = flux if flux_extra is None else flux_extra + flux
+            g = eff.pressure_gradient(s)
+            if g is not None:
+                dP = dP + pressure_scale * g
+        return force, flux_extra, dP
+
+    def balance_rows(self, s, force, energy_sources, flux_extra=None):
+        """The rows of the streamwise momentum and fluctuation-energy balances at every node,
+        vertex-centred finite volumes of (3.25)-(3.26) / (3.32)-(3.33):
+
+        * momentum: the divergence of the stress at [x = 0, the faces, x = H] (r² for the
+          torque in the annulus; the walls' tractions, plus ``flux_extra`` of the effects) and
+          the volumetric ``force``;
+        * energy: the divergence of the heat flux r q (the walls' Q at the ends) and the
+          sources ``energy_sources()`` ({term: array}), evaluated after the stress through an
+          imposed plane is recovered (the shear production at a plane node uses it);
+        * imposed planes (Fig. 3.11, granulex.planes) turn their end rows into Dirichlet rows.
+
+        Returns (R_u, R_T, the energy terms). Shared by the single-species and mixture models."""
+        r, V = self.r, self.volume
+        mom_flux = np.concatenate([(r[0] ** 2 * s.tau_wall[0])[..., None], s.mom_face,
+                                   (r[-1] ** 2 * s.tau_wall[1])[..., None]], axis=-1)
+        if flux_extra is not None:
+            mom_flux = mom_flux + self.r_flux**2 * flux_extra
+        R_u = np.diff(mom_flux) + V * r**2 * force
+        self.planes.recover_stress(s, R_u)
+        terms = energy_sources()
+        heat_flux = np.concatenate([(-r[0] * s.Q_wall[0])[..., None], s.heat_face, (r[-1] * s.Q_wall[1])[..., None]],
+                                   axis=-1)
+        R_T = np.diff(heat_flux) + V * r * sum(terms.values())
+        R_u, R_T = self.planes.impose(s, R_u, R_T)
+        return R_u, R_T, terms
+
+    def energy_budget(self, s, terms) -> dict:
+        """Signed terms of the fluctuation-energy budget: the flux through each wall (r Q) and
+        the volume integral (r-weighted) of each source term."""
+        r, V = self.r, self.volume
+        budget = {f"wall_flux:{name}": float(np.real(r_ * Q)) for name, r_, Q in
+                  zip(self.problem.wall_names, (r[0], r[-1]), s.Q_wall)}
+        budget.update({key: float(np.sum(V * r * np.real(arr))) for key, arr in terms.items()})
+        return budget
 
     # ------------------------------------------------------------------ guesses
     def shear_guess(self):
