@@ -169,7 +169,7 @@ STOKES_LADDER = 1.5  # ratio between the Stokes numbers tried as starts of the g
 
 def _nearby_stokes_start(problem: Problem, model_cls, grid, tol: float, max_iter: int):
     """The smallest St = St_scene·1.5^k (k = 1, 2, …, up to St' = 100) at which Newton from
-    the default guess converges, or None. A gas–grain flow at small St' can have several
+    the default guess converges, with that solution: (St, z, residual history), or None. A gas–grain flow at small St' can have several
     branches and Newton may reach none of them from the default guess; the nearest solvable
     Stokes number is where its own default-guess branch is continued from."""
     St, top = problem.St, _dry_like_stokes(problem)
@@ -177,10 +177,10 @@ def _nearby_stokes_start(problem: Problem, model_cls, grid, tol: float, max_iter
         St = min(STOKES_LADDER * St, top)
         model = model_cls(problem.with_(St=St), *grid)
         try:
-            _newton_with_restarts(model, model.initial_guess(), tol, max_iter, True, [])
+            z, hist = _newton_with_restarts(model, model.initial_guess(), tol, max_iter, True, [])
         except ConvergenceError:
             continue
-        return St
+        return St, z, hist
     return None
 
 
@@ -193,14 +193,15 @@ def _blend(easy, target, lam, reciprocal: bool = False):
 
 
 def _continuation(problem: Problem, model_cls, grid, tol: float, max_iter: int, path: list, mode: str = "auto",
-                  St_start: float | None = None):
+                  start: tuple | None = None):
     """Natural-parameter continuation from an easy problem to the scene, λ: 0 → 1, with
     step control (grow after success, halve after failure); records the path it took.
 
     ``mode`` selects the easy problem (:func:`_easy_problem_parameters`). With "stokes" the
     start, St' = 100, is solved as any scene (Newton, restarts, pseudo-transient, "auto"
-    continuation), and λ scales µ_g and ρ_g together (Re, ε_m fixed) down to the scene's."""
-    easy = _easy_problem_parameters(problem, mode, St_start)
+    continuation), and λ scales µ_g and ρ_g together (Re, ε_m fixed) down to the scene's;
+    ``start`` = (St, z, residual history) is an already converged start at another St."""
+    easy = _easy_problem_parameters(problem, mode, start[0] if start else None)
     target = {k: getattr(problem, k) for k in easy}
     moving = {k for k in easy if easy[k] != target[k]}
     if not moving and mode == "auto":
@@ -222,6 +223,8 @@ def _continuation(problem: Problem, model_cls, grid, tol: float, max_iter: int, 
             z, hist = newton(model, model.initial_guess(), tol, max_iter)
         except ConvergenceError:
             z, hist = pseudo_transient(model, model.initial_guess(), tol)
+    elif start is not None:
+        _, z, hist = start
     else:
         model, z, hist, start_path = solve_problem(model.problem, grid, tol, max_iter, model_cls=model_cls)
         path.extend(start_path)
@@ -416,10 +419,10 @@ def solve_problem(problem: Problem, n, tol: float = 1e-10, max_iter: int = 60, g
                 z, hist = _continuation(problem, model_cls, grid, tol, max_iter, path)
             except ConvergenceError as first:
                 err = first
-                St_start = _nearby_stokes_start(problem, model_cls, grid, tol, max_iter) if problem.has_gas else None
-                if St_start is not None:  # a gas scene: continue in St from the nearest solvable St'
+                start = _nearby_stokes_start(problem, model_cls, grid, tol, max_iter) if problem.has_gas else None
+                if start is not None:  # a gas scene: continue in St from the nearest solvable St'
                     try:
-                        z, hist = _continuation(problem, model_cls, grid, tol, max_iter, path, "stokes", St_start)
+                        z, hist = _continuation(problem, model_cls, grid, tol, max_iter, path, "stokes", start)
                     except ConvergenceError as gas_err:
                         err = gas_err
                     else:
