@@ -145,22 +145,23 @@ def viscous_effective_restitution(nu, density_ratio, *, eps_m=0.01, radial_distr
 _RATE = "1 / [time]"
 
 
-def stokes_number(shear_rate, diameter, particle_density, gas_viscosity) -> float:
-    """St = Γ ρ_s σ²/(18 µ_g) = Γ τ_v (§4.1, 7.1.1)."""
+def _shear_group(shear_rate, diameter, density_field: str, density, gas_viscosity, divisor: float) -> float:
+    """Γ ρ σ²/(divisor µ_g) from quantities with units (the density named ``density_field``)."""
     G = parse_si("shear_rate", shear_rate, _RATE)
     s = parse_si("diameter", diameter, "[length]")
-    rho = parse_si("particle_density", particle_density, "[mass] / [length] ** 3")
+    rho = parse_si(density_field, density, "[mass] / [length] ** 3")
     mu = parse_si("gas_viscosity", gas_viscosity, "[mass] / [length] / [time]")
-    return G * rho * s**2 / (18.0 * mu)
+    return G * rho * s**2 / (divisor * mu)
+
+
+def stokes_number(shear_rate, diameter, particle_density, gas_viscosity) -> float:
+    """St = Γ ρ_s σ²/(18 µ_g) = Γ τ_v (§4.1, 7.1.1)."""
+    return _shear_group(shear_rate, diameter, "particle_density", particle_density, gas_viscosity, 18.0)
 
 
 def reynolds_number(shear_rate, diameter, gas_density, gas_viscosity) -> float:
     """Re = ρ_g Γ σ²/(4 µ_g) (Sangani et al., §4.1)."""
-    G = parse_si("shear_rate", shear_rate, _RATE)
-    s = parse_si("diameter", diameter, "[length]")
-    rho = parse_si("gas_density", gas_density, "[mass] / [length] ** 3")
-    mu = parse_si("gas_viscosity", gas_viscosity, "[mass] / [length] / [time]")
-    return rho * G * s**2 / (4.0 * mu)
+    return _shear_group(shear_rate, diameter, "gas_density", gas_density, gas_viscosity, 4.0)
 
 
 @define(frozen=True)
