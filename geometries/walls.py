@@ -16,7 +16,8 @@ from granulex import units
 from granulex.base import SolidPhase, Wall
 from granulex.errors import MISSING, SceneError
 from granulex.numerics import cmin, csign
-from granulex.symbolic.bump_geometry import DerivedBumpyWall, SphericalCaps
+from granulex.symbolic.bump_geometry import SphericalCaps
+from granulex.symbolic.derived_wall import DerivedBumpyWall
 
 from ._generated import bumpy_kernels
 

@@ -24,6 +24,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+from .bump_geometry import as_geometry
 from .gaussian import T, a, full_moment, integrate_gaussian  # noqa: F401  (a, T re-exported)
 
 # ---------------------------------------------------------------------------------------------
@@ -36,7 +37,6 @@ B, sigma, sigma_bar = sp.symbols("B sigma sigma_bar", positive=True)
 v = sp.Symbol("v", real=True)                 # slip speed |v|, v = v t
 theta = sp.Symbol("theta", positive=True)     # maximum contact angle, sin θ = (d + s)/(d + σ)
 k = sp.Symbol("k", real=True)                 # contact angle
-phi_ang = sp.Symbol("varphi", real=True)      # azimuth on a spherical cap
 e_w = sp.Symbol("e_w", positive=True)         # wall restitution
 rho, chi = sp.symbols("rho chi", positive=True)
 g = sp.Symbol("g", real=True)                 # σ u'/√T
@@ -208,26 +208,9 @@ def phi_expanded_published() -> sp.Expr:
 # ---------------------------------------------------------------------------------------------
 # integrals over the contact surface
 # ---------------------------------------------------------------------------------------------
-@lru_cache(maxsize=None)
-def _arc_monomial(m: int, n: int):
-    """∫_{−θ}^{θ} sin^m k cos^n k dk."""
-    return sp.simplify(sp.integrate(sp.sin(k) ** m * sp.cos(k) ** n, (k, -theta, theta)))
-
-
-@lru_cache(maxsize=None)
-def _cap_monomial(m: int, n: int):
-    """∫_cap τ^m c^n dΩ with τ = sin k cos φ, c = cos k, dΩ = sin k dk dφ, 0 ≤ k ≤ θ."""
-    az = sp.integrate(sp.cos(phi_ang) ** m, (phi_ang, 0, 2 * sp.pi))
-    if az == 0:
-        return sp.S.Zero
-    return sp.simplify(az * sp.integrate(sp.sin(k) ** (m + 1) * sp.cos(k) ** n, (k, 0, theta)))
-
-
 def _surface_integral(poly, geometry):
     """∫ poly(τ, c) over the contact surface of one bump of ``geometry`` (a name or a
     :class:`~granulex.symbolic.bump_geometry.BumpGeometry`)."""
-    from .bump_geometry import as_geometry
-
     geo = as_geometry(geometry)
     p = sp.Poly(sp.expand(poly), tk, ck)
     return sp.expand(sum(cf * geo.surface_monomial(*m, theta, k) for m, cf in p.terms()))
@@ -235,8 +218,6 @@ def _surface_integral(poly, geometry):
 
 def _normalisation(geometry):
     """σ̄α (cylinders, = 1/(2 sin θ)) or n_A σ̄² (spheres, = 1/(π sin²θ): caps tile the wall)."""
-    from .bump_geometry import as_geometry
-
     return as_geometry(geometry).normalisation(theta)
 
 

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 import granulex
-from granulex.symbolic.bump_geometry import DerivedBumpyWall, SphericalCaps
+from granulex.symbolic.bump_geometry import SphericalCaps
+from granulex.symbolic.derived_wall import DerivedBumpyWall
 from tests.conftest import scene_from
 
 
