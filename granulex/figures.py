@@ -178,8 +178,8 @@ def mixture_figure(path, number: str, points: int = 64):
 FIGURES = {
     "2.2": ("granulex.verification.bumpy_quadrature", "figure_2_2",
             "stress ratio and heat flux at smooth bumpy walls: large-slip theory, quadrature, Richman & Chou"),
-    "2.5": ("granulex.symbolic.flat", "figure_2_5", "flat frictional wall, disks (§2.2)"),
-    "2.6": ("granulex.symbolic.flat", "figure_2_6", "flat frictional wall, disks (§2.2)"),
+    "2.5": ("granulex.symbolic.flat_figures", "figure_2_5", "flat frictional wall, disks (§2.2)"),
+    "2.6": ("granulex.symbolic.flat_figures", "figure_2_6", "flat frictional wall, disks (§2.2)"),
     "2.8": ("granulex.symbolic.bumpy_frictional", "figure_2_8", "bumpy frictional wall, planar flows (§2.3)"),
     "2.9": ("granulex.symbolic.bumpy_frictional", "figure_2_9", "3-D spheres at bumpy frictional walls (§2.4)"),
     "3.3": ("granulex.figures", "figure_3_3", "2-D cross section averaged over z vs the depth-averaged equations"),
@@ -193,8 +193,8 @@ FIGURES = {
     "4.10": ("granulex.figures", "gas_figure", "gas-particle flow: effect of the mean volume fraction",
              {"number": "4.10"}),
     "4.11": ("granulex.figures", "gas_figure", "gas-particle flow: effect of the channel width", {"number": "4.11"}),
-    "B.1": ("granulex.symbolic.flat", "figure_B_1", "flat walls, Appendix B"),
-    "B.2": ("granulex.symbolic.flat", "figure_B_2", "flat walls, Appendix B"),
+    "B.1": ("granulex.symbolic.flat_figures", "figure_B_1", "flat walls, Appendix B"),
+    "B.2": ("granulex.symbolic.flat_figures", "figure_B_2", "flat walls, Appendix B"),
 }
 
 

@@ -4,7 +4,8 @@ Eqs. (2.38)-(2.59) and Appendix B (B.1)-(B.8) of the thesis.
 Every ``*_derived`` function computes its result with sympy from Walton's impact model
 (2.35)-(2.37) and the kinematics (2.26)-(2.27); every ``*_published`` function is our
 reconstruction of the printed equation from the extracted text (garbled by PDF extraction).
-:func:`flat_report` compares the two, equation by equation.
+:func:`granulex.symbolic.flat_report.report` compares the two, equation by equation, and
+:mod:`granulex.symbolic.flat_figures` draws Figs. 2.5, 2.6, B.1 and B.2 (both import this module).
 
 Conventions (thesis §2.2): n is the wall normal pointing into the flow, t the tangent,
 x = C·t, y = C·n (a particle hits the wall iff y ≤ 0), g0 = g₀·t the mean contact slip,
@@ -626,44 +627,10 @@ def numeric_quadrature(name: str, what: str, r_value: float, p: dict) -> float:
     return num / den if what == "S/N" else num / (den * np.sqrt(Tv))
 
 
-# ---------------------------------------------------------------------------------------------
-# report and figures (separate modules, re-exported)
-# ---------------------------------------------------------------------------------------------
-def flat_report() -> list[dict]:
-    """One dict per equation 2.38-2.59 and B.1-B.8: equation, status ("agrees"/"differs"), detail."""
-    from .flat_report import report
-
-    return [dict(d) for d in report()]
-
-
-def figure_2_5(path):
-    from .flat_figures import figure_2_5 as f
-
-    return f(path)
-
-
-def figure_2_6(path):
-    from .flat_figures import figure_2_6 as f
-
-    return f(path)
-
-
-def figure_B_1(path):  # noqa: N802
-    from .flat_figures import figure_B_1 as f
-
-    return f(path)
-
-
-def figure_B_2(path):  # noqa: N802
-    from .flat_figures import figure_B_2 as f
-
-    return f(path)
-
-
 __all__ = ["DISTRIBUTIONS", "closed_form_substitution", "distribution", "evaluate", "exact_derived",
-           "exact_published", "figure_2_5", "figure_2_6", "figure_B_1", "figure_B_2", "flat_report",
-           "impulses_derived", "impulses_published", "integrands_derived", "integrands_published",
-           "limit_derived", "limit_published", "numeric_quadrature", "parameters", "two_limit"]
+           "exact_published", "impulses_derived", "impulses_published", "integrands_derived",
+           "integrands_published", "limit_derived", "limit_published", "numeric_quadrature", "parameters",
+           "two_limit"]
 
 
 # ---------------------------------------------------------------------------------------------

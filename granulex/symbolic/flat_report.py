@@ -259,10 +259,16 @@ def _small_large():
 
 
 @lru_cache(maxsize=None)
-def report() -> tuple:
+def _report() -> tuple:
     rows = _collisions() + _integrands() + _exact()
     rows += [_entry(*x) for x in _limits()]
     rows += [_entry(*x) for x in _small_large()]
     order = [f"2.{k}" for k in range(38, 60)] + [f"B.{k}" for k in range(1, 9)]
     rows.sort(key=lambda d: order.index(d["equation"]))
     return tuple(rows)
+
+
+def report() -> list[dict]:
+    """One dict per equation 2.38-2.59 and B.1-B.8: equation, status ("agrees"/"differs"), detail,
+    derived (copies: the derivation is cached)."""
+    return [dict(d) for d in _report()]

@@ -15,7 +15,7 @@ from pathlib import Path
 
 REPORTS = (
     ("granulex.symbolic.report", "bumpy_report", "§2.1 bumpy frictionless walls"),
-    ("granulex.symbolic.flat", "flat_report", "§2.2 flat frictional walls"),
+    ("granulex.symbolic.flat_report", "report", "§2.2 flat frictional walls"),
     ("granulex.symbolic.bumpy_frictional", "bumpy_frictional_report", "§2.3-2.4 bumpy frictional walls"),
 )
 EXPECTED = Path(__file__).with_name("expected_status.json")

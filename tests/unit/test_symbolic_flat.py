@@ -8,7 +8,9 @@ import pytest
 import sympy as sp
 
 from granulex.symbolic import flat as F
+from granulex.symbolic import flat_figures as FF
 from granulex.symbolic import flat_integrals as FI
+from granulex.symbolic import flat_report as FR
 
 EQUATIONS = [f"2.{k}" for k in range(38, 60)] + [f"B.{k}" for k in range(1, 9)]
 DIFFER = {"2.41", "2.47", "2.50", "2.51", "2.55", "2.57"}
@@ -19,7 +21,7 @@ P_ANISO = F.parameters(0.3, 0.9, 0.2, txx_over_tyy=1.5)
 # report
 # ---------------------------------------------------------------------------------------------
 def test_report_covers_every_equation_with_the_expected_status():
-    rep = F.flat_report()
+    rep = FR.report()
     assert [d["equation"] for d in rep] == EQUATIONS
     for d in rep:
         assert d["status"] in ("agrees", "differs")
@@ -242,7 +244,7 @@ def test_limits_match_monte_carlo(regime):
 # figures
 # ---------------------------------------------------------------------------------------------
 def test_figures_are_written(tmp_path):
-    for fn in (F.figure_2_5, F.figure_2_6, F.figure_B_1, F.figure_B_2):
+    for fn in (FF.figure_2_5, FF.figure_2_6, FF.figure_B_1, FF.figure_B_2):
         path = tmp_path / f"{fn.__name__}.png"
         data = fn(path)
         assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and path.stat().st_size > 20_000
