@@ -29,10 +29,8 @@ def kernels(geometry: BumpGeometry):
     (2.21) for ``geometry``), and the normal-stress factor N/(½ρχT) (the normal part of
     (2.18)), lambdified (with common-subexpression elimination) from the derivation."""
     exprs = bumpy.bumpy_kernel_expressions(geometry)
-    sn, qn = exprs["stress_ratio"], exprs["energy_flux"]
-    nf = bumpy.normal_factor_expression(geometry)
-    return (sp.lambdify(sn[0], sn[1], "numpy", cse=True), sp.lambdify(qn[0], qn[1], "numpy", cse=True),
-            sp.lambdify(nf[0], nf[1], "numpy", cse=True))
+    return tuple(sp.lambdify(*exprs[name], "numpy", cse=True)
+                 for name in ("stress_ratio", "energy_flux", "normal_stress_factor"))
 
 
 @define(frozen=True)

@@ -7,11 +7,12 @@ regenerates them and compares byte for byte.
 from __future__ import annotations
 
 import sys
+from functools import partial
 from pathlib import Path
 
-from .bumpy import generate_bumpy_kernels
+from .bumpy import KERNEL_FILES, generate_bumpy_kernels
 
-TARGETS = {"bumpy_kernels.py": generate_bumpy_kernels}
+TARGETS = {spec.file: partial(generate_bumpy_kernels, geometry) for geometry, spec in KERNEL_FILES.items()}
 
 
 def generated_dir() -> Path:

@@ -16,6 +16,11 @@ def test_checked_in_kernels_regenerate_byte_for_byte(name):
     assert TARGETS[name]() == checked_in, "regenerate with: python -m granulex.symbolic.generate"
 
 
+def test_every_checked_in_kernel_file_has_a_generator():
+    files = {p.name for p in generated_dir().glob("*.py")} - {"__init__.py"}
+    assert files == set(TARGETS) >= {"bumpy_kernels.py", "sphere_kernels.py"}
+
+
 def test_walls_use_the_generated_kernels_and_their_derivatives_agree():
     wall = BumpyFrictionlessWall(1.5875, 0.0, 0.965)
     v = np.linspace(-5, 5, 41)
