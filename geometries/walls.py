@@ -16,10 +16,8 @@ from granulex import units
 from granulex.base import SolidPhase, Wall
 from granulex.errors import MISSING, SceneError
 from granulex.numerics import cmin, csign
-from granulex.symbolic.bump_geometry import SphericalCaps
-from granulex.symbolic.derived_wall import DerivedBumpyWall
 
-from ._generated import bumpy_kernels
+from ._generated import bumpy_kernels, sphere_kernels
 
 SQRT_2_PI = np.sqrt(2.0 / np.pi)
 
@@ -269,14 +267,67 @@ class BumpyWall(SuperposedWall):
         return cls(bumps, flat if flat.frictional else None, rule)
 
 
-class RandomSphereWall(DerivedBumpyWall):
-    """Bumpy wall of randomly placed spheres of diameter d (mean gap s): the flux model of
-    (2.24)-(2.25), derived by the symbolic pipeline over spherical caps (with the √(2/π)
-    of the margin note in (2.25), which the derivation confirms)."""
+@define(frozen=True)
+class RandomSphereWall(Wall):
+    """Bumpy wall of randomly placed spheres of diameter d and mean gap s (in σ); smooth,
+    inelastic impacts (e_w). With sin θ = (d + s)/(d + σ) and c = cos θ:
+    S/N = √(2/π)(2/3)(2/(1 + c) − c)(v/√T)/(1 + ¼ sin²θ v²/T)  (Eq. 2.24),
+    Q/(N√T) = (S/N)(v/√T) − √(2/π)(2/(1 + c))(1 − e_w)/(1 + ¼ sin²θ v²/T)  (Eq. 2.25 with the
+    √(2/π) of the margin note, which the derivation confirms, for the printed 2/√π),
+    N = ½(1 + e_w)ρχT(1 + ¼ sin²θ v²/T)  (the normal stress behind 2.24-2.25).
+    All are evaluated by the kernels generated from the derivation of §2.1 over spherical
+    caps (granulex.symbolic.bumpy; geometries/_generated/sphere_kernels.py), so the wall needs
+    no sympy. Valid, as (2.20)-(2.21), for sin θ = O(ε^¼), v/√(2T) = O(1), 1 − e_w = O(ε).
+    """
 
-    geometry: ClassVar = SphericalCaps()
+    bump_diameter: float
+    gap: float
+    restitution: float
     name: ClassVar[str] = "bumpy_spheres"
     reference: ClassVar[str] = "Eqs. (2.24)-(2.25), derived"
+
+    def __attrs_post_init__(self):
+        if not 0.0 < self.sin_theta <= 1.0:
+            raise SceneError("bump_gap", self.gap, f"a gap leaving sin θ = {self.sin_theta:.3g} in (0, 1]")
+
+    @property
+    def sin_theta(self) -> float:
+        return float((self.bump_diameter + self.gap) / (self.bump_diameter + 1.0))
+
+    @property
+    def inelastic(self) -> bool:
+        return self.restitution < 1.0
+
+    def normal_stress_factor(self, v, w):
+        return sphere_kernels.normal_stress_factor(v, w, self.sin_theta, self.restitution)
+
+    def stress_ratio(self, v, w):
+        return sphere_kernels.stress_ratio(v, w, self.sin_theta)
+
+    def energy_flux(self, v, w):
+        return sphere_kernels.energy_flux(v, w, self.sin_theta, self.restitution)
+
+    def stress_ratio_derivatives(self, v, w):
+        """(∂(S/N)/∂v, ∂(S/N)/∂w) of Eq. (2.24), generated."""
+        return sphere_kernels.stress_ratio_dv(v, w, self.sin_theta), sphere_kernels.stress_ratio_dw(v, w, self.sin_theta)
+
+    def energy_flux_derivatives(self, v, w):
+        """(∂(Q/(N√T))/∂v, ∂(Q/(N√T))/∂w) of Eq. (2.25), generated."""
+        e = self.restitution
+        return (sphere_kernels.energy_flux_dv(v, w, self.sin_theta, e),
+                sphere_kernels.energy_flux_dw(v, w, self.sin_theta, e))
+
+    def describe(self):
+        return {"type": self.name, "geometry": "spheres", "reference": self.reference,
+                "bump_diameter_over_sigma": self.bump_diameter, "gap_over_sigma": self.gap,
+                "sin_theta": self.sin_theta, "restitution": self.restitution}
+
+    @classmethod
+    def from_table(cls, t: dict, prefix: str, particles: SolidPhase):
+        d = units.quantity(f"{prefix}.bump_diameter", t.get("bump_diameter"), "[length]", positive=True)
+        s = units.quantity(f"{prefix}.bump_gap", t.get("bump_gap", "0 m"), "[length]", nonnegative=True)
+        sigma = particles.diameter
+        return cls(float(d.magnitude) / sigma, float(s.magnitude) / sigma, _restitution(prefix, t))
 
 
 PLANE_KEYS = ("type", "velocity", "fluctuation_velocity", "granular_temperature")

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import sympy
 
-from granulex.geometries._generated import bumpy_kernels
-from granulex.geometries.walls import BumpyFrictionlessWall
+from granulex.geometries._generated import bumpy_kernels, sphere_kernels
+from granulex.geometries.walls import BumpyFrictionlessWall, RandomSphereWall
 from granulex.symbolic.generate import TARGETS, generated_dir
 
 
@@ -21,11 +21,14 @@ def test_every_checked_in_kernel_file_has_a_generator():
     assert files == set(TARGETS) >= {"bumpy_kernels.py", "sphere_kernels.py"}
 
 
-def test_walls_use_the_generated_kernels_and_their_derivatives_agree():
-    wall = BumpyFrictionlessWall(1.5875, 0.0, 0.965)
+@pytest.mark.parametrize("wall, kernels", [(BumpyFrictionlessWall(1.5875, 0.0, 0.965), bumpy_kernels),
+                                           (RandomSphereWall(1.5875, 0.0, 0.965), sphere_kernels)],
+                         ids=["cylinders", "spheres"])
+def test_walls_use_the_generated_kernels_and_their_derivatives_agree(wall, kernels):
     v = np.linspace(-5, 5, 41)
     w = 0.8
-    assert np.array_equal(wall.stress_ratio(v, w), bumpy_kernels.stress_ratio(v, w, wall.sin_theta))
+    assert np.array_equal(wall.stress_ratio(v, w), kernels.stress_ratio(v, w, wall.sin_theta))
+    assert np.array_equal(wall.energy_flux(v, w), kernels.energy_flux(v, w, wall.sin_theta, wall.restitution))
     # generated analytic derivatives = complex-step derivatives of the values
     h = 1e-30
     for value, derivs in ((wall.stress_ratio, wall.stress_ratio_derivatives),
@@ -33,3 +36,32 @@ def test_walls_use_the_generated_kernels_and_their_derivatives_agree():
         dv, dw = derivs(v, w)
         assert np.allclose(np.imag(value(v + 1j * h, w)) / h, dv, rtol=1e-12, atol=1e-14)
         assert np.allclose(np.imag(value(v, w + 1j * h)) / h, dw, rtol=1e-12, atol=1e-14)
+
+
+def test_sphere_wall_is_the_wall_the_pipeline_derives_over_spherical_caps():
+    """The generated RandomSphereWall against the kernels lambdified from the derivation
+    (DerivedBumpyWall over SphericalCaps, what bumpy_spheres evaluated before): values,
+    complex arguments and complex-step derivatives over (v, w, sin θ, e_w)."""
+    from granulex.symbolic.bump_geometry import SphericalCaps
+    from granulex.symbolic.derived_wall import DerivedBumpyWall
+
+    class Derived(DerivedBumpyWall):
+        geometry = SphericalCaps()
+        name = RandomSphereWall.name
+        reference = RandomSphereWall.reference
+
+    h = 1e-30
+    for st in (0.1, 0.3, 0.5, 0.7, 0.9, 1.0):
+        d, s = (st / (1 - st), 0.0) if st < 1 else (1.0, 1.0)
+        for e in (0.5, 0.9, 1.0):
+            new, old = RandomSphereWall(d, s, e), Derived(d, s, e)
+            assert new.sin_theta == pytest.approx(st, rel=1e-14) and new.describe() == old.describe()
+            for w in (0.3, 1.0, 2.5):
+                v = np.linspace(-8, 8, 33) * w
+                cases = ((v, w, np.asarray), (v + 1j * h, w, np.imag), (v, w + 1j * h, np.imag),
+                         (v * (1 + 0.3j), w * (1 - 0.2j), np.asarray))
+                for f in ("normal_stress_factor", "stress_ratio", "energy_flux"):
+                    for vv, ww, part in cases:
+                        a, b = part(getattr(new, f)(vv, ww)), part(getattr(old, f)(vv, ww))
+                        # relative to the curve (S/N and the derivatives cross zero)
+                        assert np.max(np.abs(a - b)) <= 1e-13 * np.max(np.abs(b)), (f, st, e, w)
