@@ -1,5 +1,8 @@
 """Generated wall kernels: reproducible from the symbolic derivation, and used by the walls."""
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 import sympy
@@ -65,3 +68,26 @@ def test_sphere_wall_is_the_wall_the_pipeline_derives_over_spherical_caps():
                         a, b = part(getattr(new, f)(vv, ww)), part(getattr(old, f)(vv, ww))
                         # relative to the curve (S/N and the derivatives cross zero)
                         assert np.max(np.abs(a - b)) <= 1e-13 * np.max(np.abs(b)), (f, st, e, w)
+
+
+def test_a_scene_with_sphere_walls_solves_without_sympy():
+    """No bundled wall needs sympy at run time: the sphere walls evaluate generated kernels."""
+    code = (
+        "import sys, tomllib\n"
+        "import granulex\n"
+        "from granulex.scene import Scene, example_text\n"
+        "from granulex.geometries.walls import RandomSphereWall\n"
+        "d = tomllib.loads(example_text('symmetric_couette'))\n"
+        "for wall in d['walls'].values():\n"
+        "    wall['type'] = 'bumpy_spheres'\n"
+        "    for key in ('friction', 'tangential_restitution'):\n"
+        "        wall.pop(key)\n"
+        "sol = granulex.solve(Scene.from_dict(d, source='test'), n=16)\n"
+        "assert [w['type'] for w in sol.walls] == ['bumpy_spheres', 'bumpy_spheres']\n"
+        "assert sol.residual <= 1e-10 and sol.budget_closure < 1e-8\n"
+        "top = sol.wall('top')\n"
+        "ratio = RandomSphereWall(1.0, 0.0, 0.9).stress_ratio(-top['slip_over_U'] / sol.sqrtT_over_U[-1], 1.0)\n"
+        "assert abs(top['stress_ratio'] - ratio) <= 1e-10 * abs(ratio), (top['stress_ratio'], ratio)\n"
+        "assert 'sympy' not in sys.modules, sorted(m for m in sys.modules if m.startswith('granulex'))\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
