@@ -1,4 +1,4 @@
-"""Complex-step-safe elementary functions.
+"""Complex-step-safe elementary functions (layer core).
 
 The Newton Jacobian is computed by complex-step differentiation (exact to round-off, no
 subtractive cancellation), so every function on the residual path must treat the imaginary
@@ -8,7 +8,8 @@ part as an infinitesimal perturbation: branches are chosen on the real part.
 from __future__ import annotations
 
 import numpy as np
-from scipy import special
+
+COMPLEX_STEP = 1e-30  # the imaginary step of every complex-step derivative
 
 
 def cwhere(cond, a, b):
@@ -30,6 +31,3 @@ def cmin(a, b):
 def cmax(a, b):
     return np.where(np.real(a) >= np.real(b), a, b)
 
-
-def erf(x):
-    return special.erf(x)

@@ -1,4 +1,5 @@
-"""Typed errors. Every message names what was wrong, the value, and what was expected."""
+"""Typed errors and warnings (layer core). Every message names what was wrong, the value, and what
+was expected."""
 
 from __future__ import annotations
 
@@ -59,3 +60,8 @@ class ConvergenceError(GranulexError, RuntimeError):
         if hint:
             text += f": {hint}"
         super().__init__(text)
+
+
+class ClosureValidityWarning(UserWarning):
+    """A closure is evaluated outside the range its correlation was fitted on (solutions also
+    list these in their ``warnings``)."""

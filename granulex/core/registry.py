@@ -1,11 +1,19 @@
-"""Resolve plug-ins (closures, walls, geometries) by name.
+"""Resolve plug-ins by name (layer core).
 
-In-tree plug-ins and outside packages fill the registry the same way: through the
-entry-point groups ``granulex.closures``, ``granulex.walls``, ``granulex.geometries`` (and
-``granulex.models`` for the discrete models)
-(declared in a package's metadata), or at run time with :func:`register`. Entry points are
-loaded lazily, the first time a name of that group is asked for, so importing granulex
-imports no concrete closure, wall or geometry.
+In-tree plug-ins and outside packages fill the registry the same way: through entry-point
+groups declared in a package's metadata, or at run time with :func:`register`:
+
+* ``granulex.closures`` — correlations (radial distributions, transport, restitution, and
+  the closure families of the physics packs);
+* ``granulex.walls`` — boundaries (flux walls and imposed planes);
+* ``granulex.geometries`` — domains;
+* ``granulex.models`` — discrete models;
+* ``granulex.effects`` — effects, the pieces of physics a problem calls for;
+* ``granulex.continuations`` — solution strategies named by ``solver.continuation``;
+* ``granulex.physics`` — physics packs (their scene tables, families, parts and defaults).
+
+Entry points are loaded lazily, the first time a name of that group is asked for, so
+importing granulex imports no concrete plug-in.
 """
 
 from __future__ import annotations
@@ -15,7 +23,8 @@ from importlib.metadata import entry_points
 
 from .errors import UnknownNameError
 
-GROUPS = ("granulex.closures", "granulex.walls", "granulex.geometries", "granulex.models")
+GROUPS = ("granulex.closures", "granulex.walls", "granulex.geometries", "granulex.models", "granulex.effects",
+          "granulex.continuations", "granulex.physics")
 
 _registered: dict[str, dict[str, type]] = {g: {} for g in GROUPS}
 _entry_points_loaded: set[str] = set()
@@ -78,6 +87,11 @@ def _is_family(obj, base: type) -> bool:
     except Exception:
         return False
     return isinstance(cls, type) and issubclass(cls, base)
+
+
+def load_all(group: str) -> list[type]:
+    """Every class registered in ``group``, by name."""
+    return [resolve(group, n) for n in names(group)]
 
 
 def catalogue() -> dict[str, list[tuple[str, str]]]:
