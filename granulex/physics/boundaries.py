@@ -1,0 +1,92 @@
+"""What bounds the flow: walls with a flux model, and planes of imposed state.
+
+A :class:`Boundary` is anything a geometry places at either end of its domain (or at its
+side walls). Two kinds are provided, as separate abstract classes:
+
+* :class:`Wall` — a surface with a flux model (Chapter 2): the stress ratio S/N and the
+  fluctuation-energy flux Q/(N√T) as functions of the slip and √T;
+* :class:`ImposedPlane` — a plane across the flow where u and T are given instead of a wall
+  condition (thesis §3.2.3, Fig. 3.11); it has no flux model (the models recover the stress
+  and the energy flux through it from the half-cell balances, granulex.models.planes).
+
+Concrete boundaries live in plug-in packages (``granulex.geometries``) and are found by
+name in the registry group ``granulex.walls``. All quantities are dimensionless (velocities
+in U, lengths in σ) except where a docstring says otherwise.
+"""
+
+from __future__ import annotations
+
+import abc
+from typing import ClassVar
+
+
+class Boundary(abc.ABC):
+    """A bounding surface. ``centre_offset`` is the distance, in σ, from the boundary's
+    reference surface (where a geometry places it: the bump centres of a bumpy wall, the face
+    of a flat wall, or the plane itself) to the nearest sphere centre: the flow spans the
+    sphere-centre positions between the two offsets."""
+
+    name: ClassVar[str] = ""
+    reference: ClassVar[str] = ""
+
+    @property
+    def centre_offset(self) -> float:
+        """(d + σ)/2 in σ for bumps of diameter d; ½ for a flat wall."""
+        return 0.5
+
+    @property
+    def frictional(self) -> bool:
+        return False
+
+    @property
+    def inelastic(self) -> bool:
+        return True
+
+    def describe(self) -> dict:
+        return {"type": self.name, "reference": self.reference}
+
+
+class Wall(Boundary):
+    """A bounding surface and its flux model.
+
+    ``v`` is the velocity of the wall relative to the flow at the flow boundary (in U),
+    ``w = √T`` (in U). A wall returns
+
+    * :meth:`normal_stress_factor` ñ ≡ N / (½ρχT), the normal stress in the unit the thesis
+      uses for collisional transfers;
+    * :meth:`stress_ratio` S/N (odd in v: the wall drags the flow towards its velocity);
+    * :meth:`energy_flux` Q/(N√T), positive when fluctuation energy enters the flow.
+
+    Each must accept complex arrays (complex-step Jacobians). A scene builds a wall with the
+    classmethod ``from_table(table, prefix, particles)``.
+    """
+
+    @abc.abstractmethod
+    def normal_stress_factor(self, v, w): ...
+
+    @abc.abstractmethod
+    def stress_ratio(self, v, w): ...
+
+    @abc.abstractmethod
+    def energy_flux(self, v, w): ...
+
+
+class ImposedPlane(Boundary):
+    """A plane of imposed state (thesis §3.2.3, Fig. 3.11): the mean velocity u is its
+    ``velocity`` (as for a wall) and the fluctuation velocity √T [m/s] is
+    :attr:`fluctuation_velocity`. The plane lies at sphere-centre positions: it *is* the flow
+    boundary (``centre_offset`` = 0). It has no flux model and carries away whatever
+    fluctuation energy the flow does not dissipate, so it counts as an energy sink."""
+
+    @property
+    @abc.abstractmethod
+    def fluctuation_velocity(self) -> float:
+        """√T imposed at the plane [m/s]."""
+
+    @property
+    def centre_offset(self) -> float:
+        return 0.0
+
+    @property
+    def inelastic(self) -> bool:
+        return False
