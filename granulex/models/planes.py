@@ -2,13 +2,13 @@
 
 Thesis §3.2.3, Fig. 3.11: to test the segregation theory without the walls' influence, the
 flow in an interior region (0.1 ≤ y/Y ≤ 0.55 of a wide cell) is solved with "the values of
-u and T measured in the simulations at y/Y = 0.1 and 0.55" imposed there. A bounding wall
-whose ``imposed_fluctuation_velocity`` is not None (:class:`granulex.base.Wall`; the
-registered wall type ``imposed_state``) is such a plane.
+u and T measured in the simulations at y/Y = 0.1 and 0.55" imposed there. A bounding
+boundary that is a :class:`granulex.physics.boundaries.ImposedPlane` (the registered type
+``imposed_state``) is such a plane.
 
 One mechanism for every 1-D model that assembles its balances as the vertex-centred
-finite volumes of :class:`granulex.model.Model` (the single-species model and
-:class:`granulex.mixture_model.BinaryMixtureModel`):
+finite volumes of :class:`granulex.models.fv1d.FV1DModel` (the single-species model and the
+binary-mixture model of the mixture pack):
 
 * the plane has no flux model: the state is built with zero wall stress and energy flux
   there, so the end rows of the momentum and energy balances are the half-cell balances
@@ -32,44 +32,38 @@ import math
 
 import numpy as np
 
-from .errors import SceneError
+from ..core.errors import SceneError
+from ..physics.boundaries import ImposedPlane
+from .fv_ops import nodal_shear_production
 
 
-def is_plane(wall) -> bool:
-    return getattr(wall, "imposed_fluctuation_velocity", None) is not None
+def plane_indices(problem) -> list[int]:
+    """Which bounding boundaries (0: x = 0, 1: x = H) are imposed planes."""
+    return [k for k, w in enumerate(problem.walls) if isinstance(w, ImposedPlane)]
 
 
 def check_planes(problem) -> None:
-    """Reject imposed planes in a scene where they make no sense (a SceneError naming the field)."""
-    names = problem.wall_names
-    planes = [k for k, w in enumerate(problem.walls) if is_plane(w)]
-    if not planes:
-        return
-    field = f"walls.{names[planes[0]]}.type"
-    if problem.metric != "planar":
-        raise SceneError(field, "imposed_state", "a wall condition: imposed planes are implemented for the "
-                                                 "rectilinear channel (geometry.type = 'channel'), not an annulus")
-    if problem.has_gas:
-        raise SceneError(field, "imposed_state", "a wall condition: imposed planes are implemented for dry flows "
-                                                 "(the gas velocity would need its own value at the plane)")
-    if any(is_plane(w) for w in problem.side_walls):
-        raise SceneError("walls.front.type", "imposed_state", "a flat side wall (a plane of imposed state can "
-                                                              "only bound the flow in y)")
+    """Reject imposed planes where the 1-D models do not implement them (a SceneError naming
+    the plane): in an annulus. (An effect that cannot meet a plane says so itself.)"""
+    planes = plane_indices(problem)
+    if planes and problem.metric != "planar":
+        raise SceneError(f"walls.{problem.wall_names[planes[0]]}.type", "imposed_state",
+                         "a wall condition: imposed planes are implemented for the rectilinear channel "
+                         "(geometry.type = 'channel'), not an annulus")
 
 
 class ImposedPlanes:
     """The imposed planes of a model's problem (none, one or two), see the module docstring.
 
     ``r`` holds the metric factor at the nodes (ones in a channel): the momentum flux at a
-    node is r²τ and the heat flux r q, as in :class:`granulex.model.Model`.
+    node is r²τ and the heat flux r q, as in :class:`granulex.models.fv1d.FV1DModel`.
     """
 
     def __init__(self, problem, r):
         self.planes = []  # (k, node, u/U, ln(T/U²))
-        for k, wall in enumerate(problem.walls):
-            if is_plane(wall):
-                w = wall.imposed_fluctuation_velocity / problem.scales["U_m_per_s"]
-                self.planes.append((k, (0, -1)[k], float(problem.wall_speeds[k]), 2.0 * math.log(w)))
+        for k in plane_indices(problem):
+            w = problem.walls[k].fluctuation_velocity / problem.scales["U_m_per_s"]
+            self.planes.append((k, (0, -1)[k], float(problem.wall_speeds[k]), 2.0 * math.log(w)))
         self.r_end = (float(r[0]), float(r[-1]))
 
     def __bool__(self):
@@ -97,8 +91,6 @@ class ImposedPlanes:
         ``s.tau_wall``, ``s.stress_ratio`` (τ/P, signed as at a wall) and the shear production."""
         if not self.planes:
             return
-        from .model import nodal_shear_production  # local: the model imports this module
-
         tau, ratio = list(s.tau_wall), list(s.stress_ratio)
         for k, node, *_ in self.planes:
             r2 = self.r_end[k] ** 2
@@ -117,7 +109,7 @@ class ImposedPlanes:
         R_u, R_T = np.array(R_u, copy=True), np.array(R_T, copy=True)
         Q = list(s.Q_wall)
         # Q/(P√T) at both ends (a wall's entry is kept; a state without it gets it from Q)
-        flux = list(getattr(s, "energy_flux", None) or
+        flux = list(s.energy_flux if s.energy_flux is not None else
                     (Q_k / (s.P[..., node] * s.w[..., node]) for Q_k, node in zip(s.Q_wall, (0, -1))))
         for k, node, u_plane, lnT_plane in self.planes:
             Q[k] = -R_T[..., node] / self.r_end[k]
@@ -134,3 +126,12 @@ class ImposedPlanes:
             for _, node, *_ in self.planes:
                 m[node, list(fields)] = 0.0
         return mass
+
+
+def wall_ratios(wall, v, w):
+    """(S/N, Q/(N√T)) of a bounding boundary at slip v and √T = w: its flux model, or zero for
+    an imposed plane, which has none (:class:`ImposedPlanes` recovers the stress and energy
+    flux through it from the half cells)."""
+    if isinstance(wall, ImposedPlane):
+        return 0.0 * v, 0.0 * v
+    return wall.stress_ratio(v, w), wall.energy_flux(v, w)

@@ -5,53 +5,72 @@ the flow; every side carries its Chapter 2 wall condition. Unknowns at each of t
 (n_y + 1)(n_z + 1) nodes: u and ℓ = ln T; one global unknown ln P (3.19: P is uniform),
 fixed by the cross-section mean volume fraction (1/(WH))∬ν dy dz = ν̄ (trapezoid rule).
 
-The discretisation is the 2-D counterpart of :mod:`granulex.model`: vertex-centred finite
-volumes with half (corner: quarter) cells at the boundaries, face fluxes from arithmetic
-means of η and κ, wall fluxes at the boundary nodes, shear production from the mean of
-the adjacent faces. The Jacobian is sparse: complex-step differentiation with a 5-colour
-distance-3 colouring of the 5-point stencil (plus the dense ln P column), factorised by
-sparse LU.
+The discretisation is the 2-D counterpart of :mod:`granulex.models.fv1d`: vertex-centred
+finite volumes with half (corner: quarter) cells at the boundaries, face fluxes from
+arithmetic means of η and κ, wall fluxes at the boundary nodes, shear production from the
+mean of the adjacent faces. The Jacobian is sparse: complex-step differentiation with a
+5-colour distance-3 colouring of the 5-point stencil (plus the dense ln P column),
+factorised by sparse LU.
 
-With a gas (§4.2.4, Eqs. 4.30-4.37) the gas velocity u_g is a third unknown per node, with
-no slip on all four sides of the flow domain (a flow-sphere radius from the bumpy crests and
-from the flat side walls): u_g = wall speed on the bumpy walls, 0 on the side walls (at the
-four corners, the mean of the two). Its balance ∇·[(1 − ν)R_µ µ_g ∇u_g] + sources = 0 and
-the gas-transmitted stress νR_µ µ_g ∇u_g on the grains, with its production
-νR_µ µ_g ∇u_g·∇u_s, are discretised here like the collisional stress (they are the 2-D
-forms of the ``gas_momentum`` and ``gas_viscous_stress`` effects); the pointwise gas effects
-(drag, viscous_dissipation, relative_motion_production, gas_pressure_gradient) are the
-effect classes themselves, evaluated on the (y, z) state.
+Effects that support the layout "fv2d" are evaluated on the (y, z) state: pointwise terms as
+in 1-D, and fields they add (one more unknown per node, e.g. a gas velocity) with their
+equations, which effects may assemble with :meth:`CrossSectionModel.divergence`; an
+effect's ``momentum_flux`` here is the divergence of its extra stress at each node (Σ flux ×
+face length). The depth-averaged ``side_walls`` effect is superseded: the side walls are
+resolved.
 """
 
 from __future__ import annotations
 
-from types import SimpleNamespace
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from scipy import sparse
 from scipy.sparse.linalg import LinearOperator, gmres, spilu, splu
 
-from .errors import SceneError
-from .model import COMPLEX_STEP, Problem, volume_fraction
+from ..core.errors import SceneError
+from ..core.numerics import COMPLEX_STEP
+from ..physics.boundaries import ImposedPlane
+from ..physics.eos import volume_fraction
+from ..physics.state import State
+from .base import DiscreteModel, collect_extra_sources, profile_name
 
-# effects whose formulas are pointwise, evaluated on the (y, z) state; side_walls is the
-# depth average of what the 2-D model resolves
-CROSS_SECTION_EFFECTS = ("collisional_transport", "inelastic_dissipation", "body_force", "drag",
-                         "viscous_dissipation", "relative_motion_production", "gas_pressure_gradient")
-# effects whose fluxes the 2-D model discretises itself (the u_g field and the gas stress on the grains)
-ASSEMBLED_EFFECTS = ("gas_momentum", "gas_viscous_stress")
 N_COLOURS = 5  # (i + 3k) mod 5: nodes of one colour are ≥ 3 apart in the Manhattan metric
 STENCIL = ((0, 0), (1, 0), (-1, 0), (0, 1), (0, -1))
 
 
-class CrossSectionModel:
-    """Residual of the discrete (y, z) balances for a :class:`~granulex.model.Problem`."""
+@dataclass(eq=False, slots=True, kw_only=True)
+class CrossSectionState(State):
+    """The (y, z) state: faces normal to y (n_y × n_z+1) and to z (n_y+1 × n_z) with η, the
+    shear rates and the heat fluxes there; the bumpy walls' slip; the tractions S = (S/N)P and
+    energy fluxes Q of the four boundaries (bottom, top along z; rear, front along y) and
+    their shear stresses; the nodal shear production."""
+
+    eta_fy: Any = None
+    eta_fz: Any = None
+    shear_y: Any = None
+    shear_z: Any = None
+    heat_y: Any = None
+    heat_z: Any = None
+    slip: Any = None
+    traction: Any = None
+    flux: Any = None
+    tau_boundary: Any = None
+    shear_production: Any = None
+
+
+class CrossSectionModel(DiscreteModel):
+    """Residual of the discrete (y, z) balances for a :class:`~granulex.physics.problem.FlowProblem`."""
 
     name = "cross_section"
     method = "newton, bordered sparse LU (SuperLU) or ILU-GMRES, complex-step Jacobian"
+    discretisation = "fv2d"
+    supersedes = ("side_walls",)
+    warm_start = "fully_developed_1d"  # the depth-averaged solution, extended in z, is the first guess
     krylov_threshold = 150_000  # unknowns of the sparse block above which GMRES is used
 
-    def __init__(self, problem: Problem, ny: int, nz: int):
+    def __init__(self, problem, ny: int, nz: int):
         self.check(problem)
         self.problem, self.ny, self.nz = problem, ny, nz
         self.hy, self.hz = problem.H / ny, problem.W / nz
@@ -62,48 +81,43 @@ class CrossSectionModel:
         self.Lz = np.full(nz + 1, self.hz)
         self.Lz[[0, -1]] *= 0.5
         self.area = np.outer(self.Ly, self.Lz)
-        self.effects = [e for e in problem.effects if e.name in CROSS_SECTION_EFFECTS]
-        self.assembled = [e for e in problem.effects if e.name in ASSEMBLED_EFFECTS]
-        names = {e.name for e in self.assembled}
-        self.gas = "gas_momentum" in names  # the field u_g
-        self.gas_on_solid = "gas_viscous_stress" in names
-        self.field_names = ("u", "lnT") + (("u_g",) if self.gas else ())
+        self.effects = self.evaluated_effects()
+        # fields beyond u and ℓ, each owned by the effect that adds its equation
+        self.extra_fields = {f: e for e in self.effects for f in e.fields}
+        self.field_names = ("u", "lnT") + tuple(self.extra_fields)
         self.nf = len(self.field_names)
         self.front, self.rear = problem.side_walls  # z = +W/2, z = −W/2
         self.n_nodes = (ny + 1) * (nz + 1)
         self.grid = (ny, nz)
-        if self.gas:
-            # no slip: bumpy-wall speeds on y = 0, H, side walls at rest, corners the mean
-            ug = np.zeros((ny + 1, nz + 1))
-            ug[0], ug[-1] = problem.wall_speeds
-            ug[[0, 0, -1, -1], [0, -1, 0, -1]] *= 0.5
-            self.gas_wall_values = ug
-            self.boundary = np.ones((ny + 1, nz + 1), dtype=bool)
-            self.boundary[1:-1, 1:-1] = False
+        self.boundary = np.ones((ny + 1, nz + 1), dtype=bool)  # the nodes on the four sides
+        self.boundary[1:-1, 1:-1] = False
 
-    @staticmethod
-    def check(problem: Problem):
+    @classmethod
+    def check(cls, problem):
+        super().check(problem)
         if problem.W is None:
             raise SceneError("geometry.side_wall_gap", None, "side walls: the cross-section model needs them")
         if problem.metric != "planar":
             raise SceneError("solver.model", "cross_section", "a rectilinear channel (the annulus is 1-D only)")
-        if any(getattr(w, "imposed_fluctuation_velocity", None) is not None for w in problem.walls):
+        if any(isinstance(w, ImposedPlane) for w in problem.walls):
             raise SceneError("solver.model", "cross_section", "the 1-D model 'fully_developed_1d' for imposed "
-                                                              "planes (granulex.planes is 1-D)")
+                                                              "planes (granulex.models.planes is 1-D)")
 
     @classmethod
-    def default_grid(cls, points: int, problem: Problem) -> tuple:
+    def default_grid(cls, points: int, problem) -> tuple:
         """``points`` intervals across H, and as many across W as keep the cells square-ish
         (even, between points and 4·points)."""
         cls.check(problem)
         nz = int(np.clip(2 * round(0.5 * points * problem.W / problem.H), points, 4 * points))
         return (points, nz)
 
+    def warm_start_grid(self) -> tuple:
+        return (2 * max(8, self.ny // 2),)
+
     def fields(self, z) -> dict:
         s = self.state(z)
         out = {"u": np.real(s.u), "w": np.real(s.w), "nu": np.real(s.nu)}
-        if self.gas:
-            out["u_g"] = np.real(s.u_g)
+        out.update({f: np.real(s.fields[f]) for f in self.extra_fields})
         return out
 
     @staticmethod
@@ -132,22 +146,13 @@ class CrossSectionModel:
                           "averaged_over": "z"})
         u, w, nu = np.real(s.u), np.real(s.w), np.real(s.nu)
         extra = {"z_over_W": self.z / pb.W, "u_over_U_2d": u, "sqrtT_over_U_2d": w, "nu_2d": nu}
+        extra.update({f"{profile_name(f)}_2d": np.real(s.fields[f]) for f in self.extra_fields})
         reports, notes = {}, []
         for eff in self.effects:
+            report = eff.report(s)
+            if report:
+                reports[eff.name] = report
             notes += eff.validity_warnings(s)
-        if self.gas:  # gas_momentum's closure (its k ≫ 1 check concerns the integral form only)
-            notes += pb.suspension_viscosity.check_validity(nu=s.nu)
-        if self.gas:
-            ug = np.real(s.u_g)
-            extra["u_g_over_U_2d"] = ug
-            reports["gas_momentum"] = {"u_g": self.depth_average(ug),
-                                       "slip_gas_minus_solid": self.depth_average(ug - u),
-                                       "gas_shear_stress_walls": [float(np.real(np.sum(t * L)) / L.sum())
-                                                                  for t, L in zip(s.gas_wall_stress, self._wall_lengths)]}
-            if self.gas_on_solid:
-                reports["gas_viscous_stress"] = {"gas_on_solid_shear_stress_walls": [
-                    float(np.real(np.sum(t * L)) / L.sum()) for t, L in zip(s.gas_on_solid_wall_stress,
-                                                                             self._wall_lengths)]}
         notes = list(dict.fromkeys(notes))
         return {"residual": float(np.max(np.abs(R))), "x_over_H": self.y / pb.H, "r_over_sigma": None,
                 "u": self.depth_average(u), "w": self.depth_average(w), "nu": self.depth_average(nu),
@@ -156,13 +161,9 @@ class CrossSectionModel:
                 "effects": reports, "warnings": notes}
 
     @property
-    def _wall_lengths(self):
+    def boundary_lengths(self):
         """Lengths of the boundary faces of the boundary nodes: bottom, top (over z), rear, front (over y)."""
         return self.Lz, self.Lz, self.Ly, self.Ly
-
-    @property
-    def active_effects(self):
-        return [e.name for e in self.problem.effects if e in self.effects or e in self.assembled]
 
     @property
     def log_unknowns(self):
@@ -171,7 +172,7 @@ class CrossSectionModel:
         return mask
 
     def unpack(self, z):
-        """(u, ℓ, ln P) and, with a gas, u_g: the node fields as (n_y + 1, n_z + 1) arrays."""
+        """(u, ℓ, ln P, then the effects' fields): the node fields as (n_y + 1, n_z + 1) arrays."""
         fields = z[:-1].reshape(self.ny + 1, self.nz + 1, self.nf)
         return (fields[..., 0], fields[..., 1], z[-1], *(fields[..., f] for f in range(2, self.nf)))
 
@@ -188,9 +189,8 @@ class CrossSectionModel:
         G = pb.radial_distribution.G(nu)
         eta = pb.transport.viscosity(nu, G) * w
         kappa = pb.transport.conductivity(nu, G) * w
-        s = SimpleNamespace(problem=pb, model=self, u=u, T=T, w=w, P=P, nu=nu, G=G, eta=eta, kappa=kappa)
-        if self.gas:
-            s.u_g = extra[0]
+        s = CrossSectionState(problem=pb, model=self, u=u, T=T, w=w, P=P, nu=nu, rho=nu, n_nu=nu, G=G, eta=eta,
+                              kappa=kappa, fields=dict(zip(self.extra_fields, extra)))
         # faces normal to y (ny × nz+1) and to z (ny+1 × nz)
         s.eta_fy, s.eta_fz = 0.5 * (eta[1:] + eta[:-1]), 0.5 * (eta[:, 1:] + eta[:, :-1])
         s.shear_y, s.shear_z = np.diff(u, axis=0) / self.hy, np.diff(u, axis=1) / self.hz
@@ -222,49 +222,13 @@ class CrossSectionModel:
         s.shear_production = prod_y + prod_z
         return s
 
-    def _divergence(self, face_y, face_z, bottom, top, rear, front):
+    def divergence(self, face_y, face_z, bottom, top, rear, front):
         """Σ over the faces of a control volume of flux × face length (outward positive)."""
         Fy = np.concatenate([bottom[None, :], face_y, top[None, :]], axis=0)
         Fz = np.concatenate([rear[:, None], face_z, front[:, None]], axis=1)
         return np.diff(Fy, axis=0) * self.Lz[None, :] + np.diff(Fz, axis=1) * self.Ly[:, None]
 
-    def _gas(self, s, source):
-        """The gas flux (4.32) and the gas-transmitted stress on the grains (4.30), (4.33).
-
-        At a face, ν_f and R_µ,f are the means of the adjacent nodes and the mixture stress
-        (4.16) is R_µ,f µ_g ∂u_g/∂n; (1 − ν_f) of it is the gas flux, ν_f acts on the grains
-        (4.15). As in the 1-D model, u_g is imposed on the boundary, so the gas stress there
-        is the reaction B of the boundary cell (its face fluxes plus its sources), and the
-        gas-on-solid boundary stress is ν B/(1 − ν): the solid and gas momenta telescope
-        exactly. The production νR_µ µ_g ∇u_g·∇u_s is the mean of the adjacent faces (at the
-        boundary, the adjacent face)."""
-        pb = self.problem
-        R_mu = pb.suspension_viscosity.R_mu(s.nu)
-        nu_fy, nu_fz = 0.5 * (s.nu[1:] + s.nu[:-1]), 0.5 * (s.nu[:, 1:] + s.nu[:, :-1])
-        mix_y = 0.5 * (R_mu[1:] + R_mu[:-1]) * pb.mu_g * np.diff(s.u_g, axis=0) / self.hy
-        mix_z = 0.5 * (R_mu[:, 1:] + R_mu[:, :-1]) * pb.mu_g * np.diff(s.u_g, axis=1) / self.hz
-        zy, zz = np.zeros_like(s.u[0]), np.zeros_like(s.u[:, 0])
-        D = self._divergence((1.0 - nu_fy) * mix_y, (1.0 - nu_fz) * mix_z, zy, zy, zz, zz) + self.area * source
-        R_g = np.where(self.boundary, s.u_g - self.gas_wall_values, D / pb.mu_g)
-        # the gas's boundary flux (Σ stress × length, as the wall terms enter _divergence) per node
-        s.gas_boundary_flux = reaction = np.where(self.boundary, -D, 0.0)
-        s.gas_wall_stress = self._wall_stresses(reaction)
-        out = SimpleNamespace(R_g=R_g, on_solid=None, production=None)
-        if self.gas_on_solid:
-            s.gas_on_solid_boundary_flux = s.nu / (1.0 - s.nu) * reaction
-            s.gas_on_solid_wall_stress = self._wall_stresses(s.gas_on_solid_boundary_flux)
-            out.on_solid = (self._divergence(nu_fy * mix_y, nu_fz * mix_z, zy, zy, zz, zz)
-                            + s.gas_on_solid_boundary_flux)
-            py, pz = nu_fy * mix_y * s.shear_y, nu_fz * mix_z * s.shear_z
-            prod = np.zeros_like(s.u)
-            prod[1:-1] += 0.5 * (py[1:] + py[:-1])
-            prod[[0, -1]] += py[[0, -1]]
-            prod[:, 1:-1] += 0.5 * (pz[:, 1:] + pz[:, :-1])
-            prod[:, [0, -1]] += pz[:, [0, -1]]
-            out.production = prod
-        return out
-
-    def _wall_stresses(self, boundary_flux):
+    def boundary_stresses(self, boundary_flux):
         """Shear stresses τ_xy(0), τ_xy(H) along z and τ_xz(−W/2), τ_xz(W/2) along y from the
         boundary fluxes of the boundary nodes (a corner's flux is given to its bumpy wall, and
         the side-wall stress is 0 there)."""
@@ -276,28 +240,24 @@ class CrossSectionModel:
     def residual(self, z, parts: bool = False):
         pb = self.problem
         s = self.state(z)
+        extra_sources = collect_extra_sources(self, s)
         force = np.zeros_like(s.u)
         energy_terms = {}
-        gas_source = np.zeros_like(s.u)
         for eff in self.effects:
             m = eff.momentum(s)
             if m is not None:
                 force = force + m
-            energy_terms.update(eff.energy(s))
-            if self.gas:
-                gas_source = gas_source + eff.extra_sources(s).get("u_g", 0.0)
         tb, tt, tr, tf = s.tau_boundary
-        R_u = self._divergence(s.eta_fy * s.shear_y, s.eta_fz * s.shear_z, tb, tt, tr, tf) + self.area * force
-        extra = []
-        if self.gas:
-            g = self._gas(s, gas_source)
-            extra.append(g.R_g)
-            if g.on_solid is not None:
-                R_u = R_u + g.on_solid
-                energy_terms["gas_stress_production"] = g.production
+        R_u = self.divergence(s.eta_fy * s.shear_y, s.eta_fz * s.shear_z, tb, tt, tr, tf) + self.area * force
+        for eff in self.effects:
+            flux = eff.momentum_flux(s)  # the divergence of an effect's extra stress at each node
+            if flux is not None:
+                R_u = R_u + flux
+            energy_terms.update(eff.energy(s))
+        extra = [owner.equation(s, f, extra_sources[f]) for f, owner in self.extra_fields.items()]
         qb, qt, qr, qf = s.flux
         source = sum(energy_terms.values())
-        R_T = self._divergence(s.heat_y, s.heat_z, -qb, qt, -qr, qf) + self.area * source
+        R_T = self.divergence(s.heat_y, s.heat_z, -qb, qt, -qr, qf) + self.area * source
         R_nu = np.sum(self.area * s.nu) / (pb.H * pb.W) - pb.nu_bar
         res = self.pack(R_u / s.P, R_T / (s.P * s.w), R_nu, *extra)
         if not parts:
@@ -359,7 +319,7 @@ class CrossSectionModel:
     def mass(self, z):
         """Diagonal of the transient terms (ρ du/dt, (3/2)ρ T dℓ/dt), scaled as the residual."""
         s = self.state(z)
-        m = np.zeros((self.ny + 1, self.nz + 1, self.nf))  # the gas rows are quasi-steady
+        m = np.zeros((self.ny + 1, self.nz + 1, self.nf))  # the effects' fields are quasi-steady
         m[..., 0] = np.real(self.area * s.nu / s.P)
         m[..., 1] = np.real(1.5 * self.area * s.nu * s.w / s.P)
         return np.concatenate([m.ravel(), [0.0]])
@@ -399,30 +359,17 @@ class CrossSectionModel:
         return solve
 
     # ------------------------------------------------------------------ guesses
-    def initial_guess(self, depth_averaged=None):
-        """From a depth-averaged 1-D solution (u, T, P as functions of y), extended in z."""
-        pb = self.problem
-        if depth_averaged is None:
-            from .solver import solve_problem
-
-            model1d, z1d, _, _ = solve_problem(pb, 2 * max(8, self.ny // 2))
-            depth_averaged = (model1d, z1d)
-        model1d, z1d = depth_averaged
+    def initial_guess(self, seed=None):
+        """From the depth-averaged 1-D solution ``seed`` = (model, z) (u, T, P as functions of
+        y), extended in z; the effects' fields from their own guesses, given the seed's fields
+        at the nodes' y (``base["seed"]``)."""
+        model1d, z1d = seed
         fields1d = dict(zip(model1d.field_names, model1d.unpack(z1d)))
         x = model1d.x
         u = np.interp(self.y, x, fields1d["u"])[:, None] * np.ones(self.nz + 1)
         lnT = np.interp(self.y, x, fields1d["lnT"])[:, None] * np.ones(self.nz + 1)
-        extra = []
-        if self.gas:
-            # the depth average profile, times the shape of (4.43) between the side walls at rest
-            pb = self.problem
-            ug = np.interp(self.y, x, fields1d["u_g"]) if "u_g" in fields1d else u[:, 0]
-            nu = pb.nu_bar
-            k = pb.W * np.sqrt(18.0 * nu * (1.0 - nu) * pb.drag.R_drag(nu) / pb.suspension_viscosity.R_mu(nu))
-            k = float(np.clip(k, 1e-2, 100.0))
-            shape = 1.0 - np.cosh(k * self.z / pb.W) / np.cosh(0.5 * k)
-            shape /= 1.0 - 2.0 * np.tanh(0.5 * k) / k  # unit depth average
-            extra.append(np.where(self.boundary, self.gas_wall_values, ug[:, None] * shape[None, :]))
+        base = {"u": u, "lnT": lnT, "seed": {k: np.interp(self.y, x, f) for k, f in fields1d.items()}}
+        extra = [owner.initial_field(self, f, base) for f, owner in self.extra_fields.items()]
         return self.pack(u, lnT, float(np.mean(fields1d["lnP"])), *extra)
 
     def interpolate(self, z_coarse, coarse: "CrossSectionModel"):
