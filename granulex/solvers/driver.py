@@ -1,0 +1,152 @@
+"""The solve driver: one problem on one grid, and the grid refinement that meets a tolerance.
+
+:func:`solve_problem` runs the default pipeline — Newton from the model's first guess (with
+restarts from a hotter and a colder guess), pseudo-transient continuation, "auto"
+continuation from an easier problem, then any registered rescue strategy that applies —
+or the strategy ``solver.continuation`` names. The first guess of a model is its own, seeded
+by the solution of its :attr:`~granulex.models.base.DiscreteModel.warm_start` model and
+taken along its homotopies (:func:`first_guess`). :func:`solve_refined` doubles the grid
+until the Richardson estimate meets ``rtol``. Nothing here knows a particular model or
+physics pack.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core import registry
+from ..core.errors import ConvergenceError, GranulexError
+from .continuation import Attempt, Continuation, homotopy
+from .diagnose import FALLBACK_HINT, best_hint, diagnose
+from .newton import newton_with_restarts, pseudo_transient
+from .richardson import richardson
+
+MAX_INTERVALS = 16384  # the finest grid solve_refined tries
+
+
+def model_class(name: str):
+    """The discrete model registered as ``name`` (group ``granulex.models``)."""
+    return registry.resolve("granulex.models", name, field="solver.model")
+
+
+def strategy(name: str) -> Continuation:
+    """The solution strategy registered as ``name`` (group ``granulex.continuations``)."""
+    return registry.resolve("granulex.continuations", name, field="solver.continuation")()
+
+
+def rescues(problem) -> list[Continuation]:
+    """The registered strategies the default pipeline tries last, in order, for ``problem``."""
+    found = [cls for cls in registry.load_all("granulex.continuations")
+             if cls.rescue_order is not None and cls.applies(problem)]
+    return [cls() for cls in sorted(found, key=lambda cls: cls.rescue_order)]
+
+
+def first_guess(model):
+    """The model's first guess: seeded by its warm-start model's solution (solved here, on the
+    model's warm-start grid), then taken along the model's homotopies."""
+    seed = None
+    if model.warm_start is not None:
+        seeding, z, _, _ = solve_problem(model.problem, model.warm_start_grid(),
+                                         model_cls=model_class(model.warm_start))
+        seed = (seeding, z)
+    z = model.initial_guess(seed)
+    for parameter in model.continuation_parameters():
+        z = homotopy(parameter, z)
+    return z
+
+
+def make_attempt(problem, model_cls, grid: tuple, tol: float = 1e-10, max_iter: int = 60, path=None) -> Attempt:
+    """An :class:`~granulex.solvers.continuation.Attempt` at ``problem`` on ``grid``, whose path
+    records into ``path``: what a strategy is given."""
+    return Attempt(problem, model_cls, grid, tol, max_iter, [] if path is None else path, first_guess,
+                   lambda pb: solve_problem(pb, grid, tol, max_iter, model_cls=model_cls))
+
+
+def solve_problem(problem, n, tol: float = 1e-10, max_iter: int = 60, guess=None, model_cls=None,
+                  continuation: str = "auto"):
+    """Solve on one grid (``n`` intervals, or a grid tuple for ``model_cls``, by default the
+    single-species 1-D model); continuation is tried automatically when a direct solve fails.
+
+    ``guess`` is (z, model) of a solution on another grid. ``continuation`` names the
+    strategy (default "auto": the default pipeline); a strategy that solves first (e.g. the
+    gas pack's "stokes") is used without a guess instead of it. Returns (model, z, residual
+    history, continuation path).
+    """
+    model_cls = model_cls or model_class("fully_developed_1d")
+    grid = tuple(np.atleast_1d(n).tolist())
+    model = model_cls(problem, *grid)
+    chosen = strategy(continuation)
+    chosen.check(problem)
+    attempt = make_attempt(problem, model_cls, grid, tol, max_iter)
+    path = attempt.path
+    if chosen.first and guess is None:
+        z, hist = chosen.solve(attempt)
+        check_physical(model, z, hist)
+        return model, z, hist, path
+    z0 = first_guess(model) if guess is None else model.interpolate(*guess)
+    try:
+        z, hist = newton_with_restarts(model, z0, tol, max_iter, guess is None, path)
+    except ConvergenceError as direct:
+        try:
+            z, hist = pseudo_transient(model, z0, tol)
+            path.append({"pseudo_transient_steps": len(hist) - 1})
+        except ConvergenceError as transient:
+            try:
+                z, hist = strategy("auto").solve(attempt)
+            except ConvergenceError as first:
+                err = first
+                for rescue in rescues(problem):
+                    try:
+                        out = rescue.rescue(attempt)
+                    except ConvergenceError as rescue_err:
+                        err = rescue_err
+                        continue
+                    if out is not None:
+                        z, hist = out
+                        check_physical(model, z, hist)
+                        return model, z, hist, path
+                hint = best_hint(model, direct.last_iterate, transient.last_iterate, err.last_iterate)
+                if err.hint and err.hint != FALLBACK_HINT:
+                    hint = err.hint
+                raise ConvergenceError("the solver did not converge: Newton, pseudo-transient continuation and "
+                                       "parameter continuation all failed",
+                                       direct.residual_history + transient.residual_history + err.residual_history,
+                                       hint, err.last_iterate) from None
+    check_physical(model, z, hist)
+    return model, z, hist, path
+
+
+def check_physical(model, z, hist):
+    """A converged state must be finite, keep 0 < ν < ν_max and close its energy budget."""
+    f = model.fields(z)
+    if not all(np.all(np.isfinite(v)) for v in f.values()):
+        raise ConvergenceError("the converged state is not finite", hist)
+    if np.min(f["nu"]) <= 0 or np.max(f["nu"]) >= model.nu_max:
+        raise ConvergenceError("the volume fraction left (0, ν_max)", hist, diagnose(model, z))
+    budget = np.array(list(model.residual(z, parts=True)[2].values()))
+    closure = abs(budget.sum()) / max(np.abs(budget).sum(), 1e-300)
+    if not closure < 1e-6:
+        raise ConvergenceError(f"the fluctuation-energy budget does not close ({closure:.1e}): a runaway state, "
+                               "not a steady solution", hist, "", last_iterate=z)
+
+
+def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rtol: float | None,
+                  continuation: str = "auto"):
+    """Solve on ``grid`` and on a grid twice as coarse (the strategy applied on the coarse one,
+    whose solution starts the fine one) for a Richardson estimate; with ``rtol``, double the
+    grid until the estimate meets it. Returns (model, z, residual history, continuation
+    path, error estimate by field, Newton iterations)."""
+    if any(g % 2 for g in grid):
+        raise GranulexError(f"grid = {grid}: expected even numbers of intervals (Richardson uses half of each)")
+    coarse = solve_problem(problem, tuple(g // 2 for g in grid), tol, max_iter, model_cls=model_cls,
+                           continuation=continuation)
+    iterations = len(coarse[2]) - 1
+    while True:
+        fine = solve_problem(problem, grid, tol, max_iter, guess=(coarse[1], coarse[0]), model_cls=model_cls)
+        iterations += len(fine[2]) - 1
+        err = richardson(fine[:2], coarse[:2])
+        if rtol is None or max(err.values()) <= rtol or max(grid) >= MAX_INTERVALS:
+            break
+        coarse, grid = fine, tuple(2 * g for g in grid)
+    model, z, hist, path = fine
+    return model, z, hist, coarse[3] + path, err, iterations
