@@ -12,13 +12,8 @@ from pathlib import Path
 import numpy as np
 from attrs import define, field
 
-
-GAS_CLOSURES = ("viscous_dissipation", "drag", "relative_motion_production", "suspension_viscosity")
-
-
-def _profile_name(key: str) -> str:
-    """Velocities are reported in U: u_g → u_g_over_U."""
-    return f"{key}_over_U" if key.startswith("u_") and not key.endswith("_over_U") else key
+from ..models.base import profile_name
+from .plotting import plot_solution
 
 
 def _jsonable(obj):
@@ -84,29 +79,27 @@ class Solution:
         nu_all = np.asarray(out["extra"].get("nu_2d", out["nu"])).ravel()
         warnings = []
         j = int(np.argmax(nu_all))
-        if nu_all[j] > 0.95 * pb.radial_distribution.nu_max:
+        if nu_all[j] > 0.95 * model.nu_max:
             warnings.append(f"a dense layer (ν = {nu_all[j]:.4f}) formed at {model.locate(j)}: "
                             "the collisional theory is doubtful there")
         warnings += out.get("warnings", [])
         warnings += pb.radial_distribution.check_validity(nu=nu_all)
-        warnings += pb.transport.check_validity(e_eff=pb.e_eff)
+        if "transport" in pb.closures:
+            warnings += pb.transport.check_validity(e_eff=pb.e_eff)
         if scene is not None:
-            p = scene.particles
-            warnings += pb.restitution_closure.check_validity(e=p.restitution, mu=p.friction)
-        closures = {"radial_distribution": pb.radial_distribution.name, "transport": pb.transport.name,
-                    "effective_restitution": pb.restitution_closure.name}
-        for family in GAS_CLOSURES:
-            closure = getattr(pb, family, None)
-            if closure is not None:
-                closures[family] = closure.name
+            p = scene.reference_phase
+            warnings += pb.closures["effective_restitution"].check_validity(e=p.restitution, mu=p.friction)
+        closures = {family: closure.name for family, closure in pb.closures.items()}
+        for part in pb.parts.values():
+            closures.update({family: closure.name for family, closure in part.closures.items()})
         extra = out["extra"]
         two_d = "z_over_W" in extra
         n_nodes = len(out["x_over_H"])
-        profiles = {} if two_d else {_profile_name(k): np.asarray(v) for k, v in extra.items()}
+        profiles = {} if two_d else {profile_name(k): np.asarray(v) for k, v in extra.items()}
         for report in out.get("effects", {}).values():
             for key, value in report.items():
                 if np.ndim(value) == 1 and len(value) == n_nodes:
-                    profiles[_profile_name(key)] = np.asarray(value)
+                    profiles[profile_name(key)] = np.asarray(value)
         provenance = {"versions": dict(_versions()), "scene": scene.source if scene else "",
                       "walls": [w.describe() for w in pb.walls],
                       "side_walls": [w.describe() for w in pb.side_walls],
@@ -196,38 +189,9 @@ class Solution:
                 wr.writerow([f"{x:.12g}" for x in row])
 
     def plot(self, path=None):
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        two_d = "z_over_W" in self.fields_2d
-        fig, axes = plt.subplots(2 if two_d else 1, 3, figsize=(10, 7.2 if two_d else 3.6), squeeze=False)
-        y = self.x_over_H
-        labels = ("$u/U$", "$T^{1/2}/U$", r"$\nu$")
-        for ax, data, label in zip(axes[0], (self.u_over_U, self.sqrtT_over_U, self.nu), labels):
-            ax.plot(data, y, "k-")
-            prefix = {"$u/U$": "u_", r"$\nu$": "nu_"}.get(label)
-            for name, profile in self.profiles.items():
-                if prefix and name.startswith(prefix):
-                    ax.plot(profile, y, "--", label=name)
-                    ax.legend(fontsize=7)
-            ax.set_xlabel(label + (" (side-wall average)" if two_d else ""))
-            ax.set_ylabel("$y/H$")
-            ax.grid(alpha=0.3)
-        if two_d:
-            f = self.fields_2d
-            for ax, key, label in zip(axes[1], ("u_over_U_2d", "sqrtT_over_U_2d", "nu_2d"), labels):
-                cs = ax.contourf(f["z_over_W"], y, f[key], levels=20, cmap="viridis")
-                fig.colorbar(cs, ax=ax, label=label)
-                ax.set_xlabel("$z/W$")
-                ax.set_ylabel("$y/H$")
-        fig.suptitle(self.title or "granulex solution", fontsize=10)
-        fig.tight_layout()
-        if path is not None:
-            fig.savefig(path, dpi=120)
-            plt.close(fig)
-        return fig
+        """Profiles of u/U, √T/U and ν (and the cross-section fields), as a matplotlib figure;
+        written as a PNG to ``path`` if given."""
+        return plot_solution(self, path)
 
     def write(self, out_dir):
         out = Path(out_dir)

@@ -1,0 +1,44 @@
+"""``solve()``: a scene (or a dimensionless problem) to a :class:`~granulex.io.solution.Solution`."""
+
+from __future__ import annotations
+
+import time
+
+from ..physics.problem import FlowProblem, require_energy_sink
+from ..solvers.driver import model_class, solve_refined
+from .convert import problem_from_scene
+from .scene import DEFAULT_MODEL
+from .solution import Solution
+
+
+def solve(scene_or_problem, n: int | None = None, rtol: float | None = None, tol: float | None = None,
+          model: str | None = None, grid: tuple | None = None, continuation: str | None = None):
+    """Solve a scene (or a dimensionless :class:`~granulex.physics.problem.FlowProblem`);
+    returns a :class:`~granulex.io.solution.Solution`.
+
+    ``n`` grid intervals across the channel (default: the scene's ``solver.points``);
+    ``model`` the discrete model by name (default: the scene's ``solver.model``,
+    "fully_developed_1d" or a physics pack's); ``grid`` the full grid of intervals, e.g.
+    (n_y, n_z), instead of the model's default for ``n``. With ``rtol`` the grid is doubled
+    until the Richardson estimate of the error of u/U, √T/U and ν is below rtol.
+    ``continuation`` (default: the scene's ``solver.continuation``, "auto") names the solution
+    strategy, e.g. "stokes" for the branch of a gas scene connected to St → ∞; it is applied
+    on the coarse grid, whose solution starts the finer ones.
+    """
+    t0 = time.perf_counter()
+    if isinstance(scene_or_problem, FlowProblem):
+        problem, scene, options = scene_or_problem, None, None
+    else:
+        scene = scene_or_problem
+        problem = problem_from_scene(scene)
+        options = scene.solver
+    n = n or (options.points if options else 128)
+    rtol = rtol if rtol is not None else (options.rtol if options else None)
+    tol = tol or (options.tolerance if options else 1e-10)
+    max_iter = options.max_iterations if options else 60
+    continuation = continuation or (options.continuation if options else "auto")
+    require_energy_sink(problem)
+    cls = model_class(model or (options.model if options else DEFAULT_MODEL))
+    grid = tuple(grid) if grid is not None else cls.default_grid(n, problem)
+    model_, z, hist, path, err, iterations = solve_refined(problem, cls, grid, tol, max_iter, rtol, continuation)
+    return Solution.build(scene, model_, z, hist, path, err, time.perf_counter() - t0, iterations)

@@ -1,0 +1,41 @@
+"""Pictures of a solution: its profiles (and, for the cross-section model, its (y, z) fields)."""
+
+from __future__ import annotations
+
+
+def plot_solution(sol, path=None):
+    """u/U, √T/U and ν across the flow (with the further profiles of the same kind dashed),
+    and the cross-section fields below them for a 2-D solution. Returns the figure, or
+    writes it as a PNG to ``path`` and closes it."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    two_d = "z_over_W" in sol.fields_2d
+    fig, axes = plt.subplots(2 if two_d else 1, 3, figsize=(10, 7.2 if two_d else 3.6), squeeze=False)
+    y = sol.x_over_H
+    labels = ("$u/U$", "$T^{1/2}/U$", r"$\nu$")
+    for ax, data, label in zip(axes[0], (sol.u_over_U, sol.sqrtT_over_U, sol.nu), labels):
+        ax.plot(data, y, "k-")
+        prefix = {"$u/U$": "u_", r"$\nu$": "nu_"}.get(label)
+        for name, profile in sol.profiles.items():
+            if prefix and name.startswith(prefix):
+                ax.plot(profile, y, "--", label=name)
+                ax.legend(fontsize=7)
+        ax.set_xlabel(label + (" (side-wall average)" if two_d else ""))
+        ax.set_ylabel("$y/H$")
+        ax.grid(alpha=0.3)
+    if two_d:
+        f = sol.fields_2d
+        for ax, key, label in zip(axes[1], ("u_over_U_2d", "sqrtT_over_U_2d", "nu_2d"), labels):
+            cs = ax.contourf(f["z_over_W"], y, f[key], levels=20, cmap="viridis")
+            fig.colorbar(cs, ax=ax, label=label)
+            ax.set_xlabel("$z/W$")
+            ax.set_ylabel("$y/H$")
+    fig.suptitle(sol.title or "granulex solution", fontsize=10)
+    fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+    return fig
