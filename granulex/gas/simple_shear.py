@@ -37,22 +37,25 @@ import numpy as np
 from attrs import define
 from scipy.optimize import brentq
 
-from . import registry, units
-from .errors import SceneError
-from .gas import GasPhase, parse_si
+from ..core import units
+from ..core.errors import SceneError
+from ..core.units import parse_si
+from ..physics import closures
+from .families import FAMILIES
+from .phase import GasPhase
 
 SQRT_PI = math.sqrt(math.pi)
-DEFAULTS = {"radial_distribution": "carnahan_starling_torquato", "transport": "jenkins_richman",
-            "viscous_dissipation": "verberg_koch"}
 LARGE_RE_T = 1e8  # where the slope dR_diss/dRe_T of a closure is read for the St → ∞ limit
 
 
 def _closure(obj, family: str):
-    """A closure instance: given, or resolved by registry name (default: the thesis's)."""
+    """A closure instance: given, or resolved by registry name within its family (default:
+    the family's default, the thesis's)."""
+    base, default = {**closures.FAMILIES, **FAMILIES}[family]
     if obj is None:
-        obj = DEFAULTS[family]
+        obj = default
     if isinstance(obj, str):
-        return registry.resolve("granulex.closures", obj, field=f"closures.{family}")()
+        return closures.resolve(family, obj, base)()
     return obj
 
 

@@ -23,15 +23,17 @@ not.
 from __future__ import annotations
 
 import numbers
-import re
 from typing import ClassVar
 
 import numpy as np
 from attrs import define, field
 
-from . import units
-from .base import Phase
-from .errors import MISSING, SceneError
+from ..core import units
+from ..core.errors import MISSING, SceneError
+from ..core.tables import check_keys
+from ..core.units import (DENSITY, GRANULAR_TEMPERATURE, LENGTH, MOLAR_MASS, PRESSURE, TEMPERATURE, VISCOSITY, parse,
+                          parse_si)
+from ..physics.phases import Phase
 
 #: Molar gas constant [J/(mol K)] (exact in the 2019 SI).
 R_GAS = 8.314462618
@@ -44,75 +46,11 @@ AIR_SUTHERLAND_S = 110.4  # K
 LUBRICATION_CUTOFF_COEFFICIENT = 9.76
 #: Relative tolerance on ρ_g = P_g M/(R T_g) when all four are given (room for rounded inputs).
 IDEAL_GAS_RTOL = 0.01
-
-
-class ClosureValidityWarning(UserWarning):
-    """A gas–particle closure is evaluated outside the range its correlation was fitted on."""
-
-
-_PRESSURE = "[mass] / [length] / [time] ** 2"
-_VISCOSITY = "[mass] / [length] / [time]"
-_DENSITY = "[mass] / [length] ** 3"
-_MOLAR_MASS = "[mass] / [substance]"
-_TEMPERATURE = "[temperature]"
-_LENGTH = "[length]"
-_GRANULAR_TEMPERATURE = "[length] ** 2 / [time] ** 2"
-
-_WHAT = {
-    _PRESSURE: "pressure with its unit (e.g. '1 atm', '101.325 kPa')",
-    _VISCOSITY: "dynamic viscosity with its unit (e.g. '1.81e-5 Pa*s')",
-    _DENSITY: "density with its unit (e.g. '1.2 kg/m^3')",
-    _MOLAR_MASS: "molar mass with its unit (e.g. '28.96 g/mol')",
-    _TEMPERATURE: "absolute temperature with its unit (e.g. '293 K', '20 degC')",
-    _LENGTH: "length with its unit (e.g. '1 mm')",
-    _GRANULAR_TEMPERATURE: "granular temperature with its unit (e.g. '0.01 m^2/s^2')",
-}
+GAS_KEYS = ("preset", "viscosity", "density", "pressure", "temperature", "molar_mass")
 
 
 def _name(prefix: str, key: str) -> str:
     return f"{prefix}.{key}" if prefix else key
-
-
-def parse(field_name: str, value, dimension: str) -> float:
-    """A positive quantity given with its unit (string or pint Quantity) -> SI float.
-
-    Temperatures may use offset units ('20 degC'). Raises SceneError naming ``field_name``.
-    """
-    expected = "a positive " + _WHAT.get(dimension, f"quantity of dimension {dimension}")
-    try:
-        q = units.quantity(field_name, value, dimension, positive=True)
-    except SceneError:
-        q = _offset_temperature(value) if dimension == _TEMPERATURE else None
-        if q is None or not q.magnitude > 0:
-            raise SceneError(field_name, value, expected) from None
-    return float(q.magnitude)
-
-
-def _offset_temperature(value):
-    """'20 degC' / '68 degF': pint refuses offset units in parsed expressions."""
-    if not isinstance(value, str):
-        return None
-    m = re.fullmatch(r"\s*([-+]?[0-9.]+(?:[eE][-+]?\d+)?)\s*(\S.*?)\s*", value)
-    if not m:
-        return None
-    try:
-        q = units.ureg.Quantity(float(m.group(1)), m.group(2))
-    except Exception:
-        return None
-    if not q.check(_TEMPERATURE):
-        return None
-    return q.to("kelvin")
-
-
-def parse_si(field_name: str, value, dimension: str) -> float:
-    """Like :func:`parse`, but a bare real number is taken as already in SI units."""
-    if isinstance(value, numbers.Real) and not isinstance(value, bool):
-        expected = "a positive " + _WHAT.get(dimension, f"quantity of dimension {dimension}")
-        x = float(value)
-        if not x > 0:  # also rejects NaN
-            raise SceneError(field_name, value, expected)
-        return x
-    return parse(field_name, value, dimension)
 
 
 def _positive_or_none(inst, attribute, value):
@@ -193,18 +131,18 @@ class GasPhase(Phase):
     def create(cls, *, viscosity, density=None, pressure=None, temperature=None, molar_mass=None,
                prefix: str = "gas") -> "GasPhase":
         """Build from quantities with units (strings such as "1 atm" or pint Quantities)."""
-        mu = parse(_name(prefix, "viscosity"), viscosity, _VISCOSITY)
-        rho = None if density is None else parse(_name(prefix, "density"), density, _DENSITY)
-        p = None if pressure is None else parse(_name(prefix, "pressure"), pressure, _PRESSURE)
-        T = None if temperature is None else parse(_name(prefix, "temperature"), temperature, _TEMPERATURE)
-        M = None if molar_mass is None else parse(_name(prefix, "molar_mass"), molar_mass, _MOLAR_MASS)
+        mu = parse(_name(prefix, "viscosity"), viscosity, VISCOSITY)
+        rho = None if density is None else parse(_name(prefix, "density"), density, DENSITY)
+        p = None if pressure is None else parse(_name(prefix, "pressure"), pressure, PRESSURE)
+        T = None if temperature is None else parse(_name(prefix, "temperature"), temperature, TEMPERATURE)
+        M = None if molar_mass is None else parse(_name(prefix, "molar_mass"), molar_mass, MOLAR_MASS)
         rho, p, T, M = resolve_state(rho, p, T, M, prefix=prefix, shown_density=density)
         return cls(mu, rho, p, T, M)
 
     @classmethod
     def air(cls, pressure="1 atm", temperature="293 K", viscosity=None, prefix: str = "gas") -> "GasPhase":
         """Dry air as an ideal gas (M = 28.9644 g/mol); µ_g from Sutherland's law unless given."""
-        T = parse(_name(prefix, "temperature"), temperature, _TEMPERATURE)
+        T = parse(_name(prefix, "temperature"), temperature, TEMPERATURE)
         if viscosity is None:
             viscosity = units.ureg.Quantity(sutherland_air_viscosity(T), "Pa*s")
         return cls.create(viscosity=viscosity, pressure=pressure, temperature=units.ureg.Quantity(T, "K"),
@@ -214,12 +152,7 @@ class GasPhase(Phase):
     def from_table(cls, t: dict, prefix: str = "gas") -> "GasPhase":
         """From a scene table: ``{preset = "air", pressure = "1 atm", temperature = "293 K"}`` or
         explicit ``viscosity`` with ``density`` and/or ``pressure``, ``temperature``, ``molar_mass``."""
-        allowed = ("preset", "viscosity", "density", "pressure", "temperature", "molar_mass")
-        if not isinstance(t, dict):
-            raise SceneError(prefix, t, "a table")
-        for key in t:
-            if key not in allowed:
-                raise SceneError(_name(prefix, key), t[key], f"no such field (known: {', '.join(allowed)})")
+        check_keys(t, GAS_KEYS, prefix)
         preset = t.get("preset")
         if preset is not None:
             if preset != "air":
@@ -261,18 +194,18 @@ class GasPhase(Phase):
 
     def reynolds_number(self, sigma, granular_temperature):
         """Re_T = ρ_g σ T^½ / µ_g (thesis, after Eq. 4.7); σ, T as SI floats or with units."""
-        s = parse_si("sigma", sigma, _LENGTH)
+        s = parse_si("sigma", sigma, LENGTH)
         T = _granular_temperature(granular_temperature)
         return self.density * s * np.sqrt(T) / self.viscosity
 
     def lubrication_cutoff(self, sigma) -> float:
         """Eq. (4.4): ε_m = 9.76 λ_g/σ (σ in m, or with its unit)."""
-        s = parse_si("sigma", sigma, _LENGTH)
+        s = parse_si("sigma", sigma, LENGTH)
         return LUBRICATION_CUTOFF_COEFFICIENT * self.mean_free_path / s
 
     def compressibility_gap(self, sigma, granular_temperature):
         """Eq. (4.5): h_c = (µ_g σ T^½ / P_g)^½ [m]; T is the granular temperature [m²/s²]."""
-        s = parse_si("sigma", sigma, _LENGTH)
+        s = parse_si("sigma", sigma, LENGTH)
         T = _granular_temperature(granular_temperature)
         p = self._require_pressure("the compressibility gap h_c, Eq. (4.5)")
         return np.sqrt(self.viscosity * s * np.sqrt(T) / p)
@@ -283,9 +216,9 @@ class GasPhase(Phase):
         An order-of-magnitude scale (the thesis writes h_d ~ ...), from Davis, Serayssol &
         Hinch's elastohydrodynamic parameter for two identical spheres of radius σ/2.
         """
-        s = parse_si("sigma", sigma, _LENGTH)
+        s = parse_si("sigma", sigma, LENGTH)
         T = _granular_temperature(granular_temperature)
-        E = parse_si("youngs_modulus", youngs_modulus, _PRESSURE)
+        E = parse_si("youngs_modulus", youngs_modulus, PRESSURE)
         nu_p = units.number("poisson_ratio", poisson_ratio, low=-1, high=0.5, low_open=True,
                             what="a Poisson's ratio")
         e_star = E / (2.0 * (1.0 - nu_p**2))
@@ -312,7 +245,7 @@ def _granular_temperature(value):
         if arr.size == 0 or not np.all(arr > 0):
             raise SceneError("granular_temperature", value, "positive granular temperatures [m^2/s^2]")
         return float(arr.max())
-    return parse_si("granular_temperature", value, _GRANULAR_TEMPERATURE)
+    return parse_si("granular_temperature", value, GRANULAR_TEMPERATURE)
 
 
 def gap_warnings(gas: GasPhase, sigma, granular_temperature, youngs_modulus=None, poisson_ratio=None) -> list[str]:
@@ -323,7 +256,7 @@ def gap_warnings(gas: GasPhase, sigma, granular_temperature, youngs_modulus=None
     R_diss when they are below ε_m σ; each returned string names the effect, both lengths
     and the equation. ``granular_temperature`` may be a profile (its maximum is used).
     """
-    s = parse_si("sigma", sigma, _LENGTH)
+    s = parse_si("sigma", sigma, LENGTH)
     cutoff = gas.lubrication_cutoff(s) * s
     out = []
     h_c = gas.compressibility_gap(s, granular_temperature)
@@ -339,25 +272,3 @@ def gap_warnings(gas: GasPhase, sigma, granular_temperature, youngs_modulus=None
             out.append(f"grain elasticity: h_d = {h_d:.3g} m (Eq. 4.6) exceeds the lubrication cut-off"
                        f" ε_m σ = {cutoff:.3g} m (Eq. 4.4); R_diss neglects elastohydrodynamic deformation")
     return out
-
-
-def scene_with_groups(scene, St_prime: float | None = None, Re_prime: float | None = None):
-    """The gas scene ``scene`` moved to the groups St', Re' of (4.24)-(4.25) by the inputs
-    a Lattice-Boltzmann sweep changes (Figs. 4.3, 4.7): with the gas, σ and the channel
-    fixed (so ε_m and Y'/σ are kept), Re' = ρ_g σ²U/(4µ_g Y') ∝ U sets the wall speeds and
-    St' = ρ_s σ²U/(18µ_g Y') ∝ ρ_s U then sets the particle density."""
-    from attrs import evolve
-
-    from .model import problem_from_scene  # local: the model layer imports this module
-
-    if scene.gas is None:
-        raise SceneError("gas", MISSING, "a [gas] table: St' and Re' are groups of the gas-particle flow")
-    for name, value in (("St_prime", St_prime), ("Re_prime", Re_prime)):
-        if value is not None and not value > 0:
-            raise SceneError(name, value, "a positive number")
-    pb = problem_from_scene(scene)
-    speed = Re_prime / pb.Re_prime if Re_prime is not None else 1.0
-    density = (St_prime / pb.St_prime if St_prime is not None else 1.0) / speed
-    particles = evolve(scene.particles, density=scene.particles.density * density)
-    velocities = {name: v * speed for name, v in scene.wall_velocities.items()}
-    return scene.evolve(particles=particles, wall_velocities=velocities)
