@@ -1,4 +1,5 @@
-"""Binary mixtures of nearly elastic spheres (thesis §3.2): exact and simplified kinetic theories.
+"""Binary mixtures of nearly elastic spheres (thesis §3.2): exact and simplified kinetic theories,
+the closures of the mixture pack's family "mixture_theory" (granulex.mixture.families).
 
 * :class:`ExactMixtureTheory` — Jenkins & Mancini (1989) with the corrections of Arnarson &
   Willits (1998), Eqs. (3.39)-(3.52) and Appendix D, with equipartition T_A = T_B = T.
@@ -23,54 +24,19 @@ All state functions are vectorised over ν_A, ν_B and complex-step safe.
 
 from __future__ import annotations
 
-import numbers
-from collections.abc import Mapping
 from typing import ClassVar
 
 import numpy as np
 
-from granulex.base import Closure
-from granulex.closures.restitution import JenkinsZhang
+from granulex.closures.radial_distribution import carnahan_starling as g0_carnahan_starling
 from granulex.closures.transport import J as _J
 from granulex.closures.transport import M as _M
-from granulex.errors import SceneError
+from granulex.core.errors import SceneError
+from granulex.mixture.families import K43, NU_MAX, PAIRS, MixtureTheory, check_nu, check_x
 
 SQRT_PI = np.sqrt(np.pi)
 SQRT2 = np.sqrt(2.0)
-K43 = 4.0 * np.pi / 3.0
-NU_MAX = 0.64          # random close packing: the theory is not used at or above it
-PAIRS = ("AA", "AB", "BB")
 _OTHER = {"A": "B", "B": "A"}
-
-
-# --------------------------------------------------------------------------- helpers
-def _positive(field, value, what="a positive number"):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not np.isfinite(value) or value <= 0:
-        raise SceneError(field, value, what)
-    return float(value)
-
-
-def _in_range(field, value, lo, hi, what, lo_open=False):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not np.isfinite(value):
-        raise SceneError(field, value, what)
-    if value < lo or value > hi or (lo_open and value == lo):
-        raise SceneError(field, value, what)
-    return float(value)
-
-
-def _pair_values(field, spec, lo, hi, what, lo_open=False):
-    """A scalar (all pairs) or a mapping {"AA", "AB" (or "BA"), "BB"} → dict over PAIRS."""
-    if isinstance(spec, Mapping):
-        table = {("AB" if k == "BA" else k): v for k, v in spec.items()}
-        unknown = set(table) - set(PAIRS)
-        if unknown:
-            raise SceneError(field, spec, "a number or a mapping with keys 'AA', 'AB', 'BB'")
-        missing = [p for p in PAIRS if p not in table]
-        if missing:
-            raise SceneError(f"{field}.{missing[0]}", None, what)
-        return {p: _in_range(f"{field}.{p}", table[p], lo, hi, what, lo_open) for p in PAIRS}
-    v = _in_range(field, spec, lo, hi, what, lo_open)
-    return {p: v for p in PAIRS}
 
 
 def _check_fraction_pair(nu_A, nu_B, nu_max=NU_MAX):
@@ -85,27 +51,6 @@ def _check_fraction_pair(nu_A, nu_B, nu_max=NU_MAX):
                          f"a total volume fraction ν = ν_A + ν_B below random close packing {nu_max}")
 
 
-def _check_nu(nu, field="nu"):
-    v = np.real(np.asarray(nu))
-    if v.size and not np.all((v > 0) & (v < NU_MAX)):
-        bad = v[~((v > 0) & (v < NU_MAX))] if v.ndim else v
-        raise SceneError(field, float(np.ravel(bad)[0]), f"a volume fraction in (0, {NU_MAX})")
-
-
-def _check_x(x, field="x"):
-    v = np.real(np.asarray(x))
-    if v.size and not np.all(np.abs(v) < 0.5):
-        bad = v[~(np.abs(v) < 0.5)] if v.ndim else v
-        raise SceneError(field, float(np.ravel(bad)[0]),
-                         "a segregation parameter x = (n_A − n_B)/(2n) in (−1/2, 1/2), i.e. a species"
-                         " number fraction n_A/n in (0, 1)")
-
-
-def g0_carnahan_starling(nu):
-    """Eq. (3.11), the identical-species limit of (3.40)."""
-    return (2.0 - nu) / (2.0 * (1.0 - nu) ** 3)
-
-
 def G_cs(nu):
     """G = ν g₀,CS."""
     return nu * g0_carnahan_starling(nu)
@@ -114,85 +59,6 @@ def G_cs(nu):
 def H_cs(nu):
     """H ≡ dG/dν = (2 + 2ν − ν²)/(2(1 − ν)⁴) (after Eq. 3.60)."""
     return (2.0 + 2.0 * nu - nu**2) / (2.0 * (1.0 - nu) ** 4)
-
-
-# --------------------------------------------------------------------------- common base
-class MixtureTheory(Closure):
-    """Kinetic theory of a binary mixture of spheres A and B (family "mixture_theory").
-
-    Species are set by the ratios r_A/r_B (``size_ratio``) and m_A/m_B (``mass_ratio``), and the
-    impact properties of the pairs AA, AB, BB (``restitution``, ``friction``,
-    ``tangential_restitution``: a number for all pairs or a mapping by pair). Frictional pairs
-    use the Jenkins–Zhang effective restitution (3.16)-(3.17) in place of e_ij (§3.2.1).
-    """
-
-    family: ClassVar[str] = "mixture_theory"
-
-    def __init__(self, size_ratio=1.0, mass_ratio=1.0, restitution=0.9, friction=0.0,
-                 tangential_restitution=0.0):
-        self.size_ratio = _positive("size_ratio", size_ratio, "a positive radius ratio r_A/r_B")
-        self.mass_ratio = _positive("mass_ratio", mass_ratio, "a positive mass ratio m_A/m_B")
-        self.restitution = _pair_values("restitution", restitution, 0.0, 1.0,
-                                        "a coefficient of restitution in (0, 1]", lo_open=True)
-        self.friction = _pair_values("friction", friction, 0.0, np.inf, "a friction coefficient ≥ 0")
-        self.tangential_restitution = _pair_values("tangential_restitution", tangential_restitution,
-                                                   -1.0, 1.0, "a tangential restitution in [−1, 1]")
-        jz = JenkinsZhang()
-        self.e_eff = {p: (jz.e_eff(self.restitution[p], self.friction[p], self.tangential_restitution[p])
-                          if self.friction[p] > 0 else self.restitution[p]) for p in PAIRS}
-        q, mu = self.size_ratio, self.mass_ratio
-        # r_A + r_B = 1 (lengths in r_AB), m_A + m_B = 2 (masses in m̄ = m_AB/2)
-        self.r = {"A": q / (1.0 + q), "B": 1.0 / (1.0 + q)}
-        self.m = {"A": 2.0 * mu / (1.0 + mu), "B": 2.0 / (1.0 + mu)}
-        self.v = {i: K43 * self.r[i] ** 3 for i in "AB"}          # particle volumes
-        self.delta_r = q - 1.0                                    # δr ≡ r_A/r_B − 1
-        self.delta_m = (mu - 1.0) / (mu + 1.0)                    # δm ≡ (m_A − m_B)/m_AB
-
-    @classmethod
-    def from_species(cls, diameter_A, diameter_B, density_A=1.0, density_B=1.0, **kw):
-        """From diameters and material densities (any consistent units; only ratios matter)."""
-        dA = _positive("diameter_A", diameter_A, "a positive diameter")
-        dB = _positive("diameter_B", diameter_B, "a positive diameter")
-        rhoA = _positive("density_A", density_A, "a positive material density")
-        rhoB = _positive("density_B", density_B, "a positive material density")
-        return cls(size_ratio=dA / dB, mass_ratio=rhoA * dA**3 / (rhoB * dB**3), **kw)
-
-    @classmethod
-    def from_phases(cls, phase_A, phase_B, *, restitution_AB=None, friction_AB=None,
-                    tangential_restitution_AB=None, **kw):
-        """From two :class:`granulex.base.SolidPhase`; cross-pair properties default to the mean."""
-        def cross(a, b, given):
-            return 0.5 * (a + b) if given is None else given
-        return cls.from_species(
-            phase_A.diameter, phase_B.diameter, phase_A.density, phase_B.density,
-            restitution={"AA": phase_A.restitution, "BB": phase_B.restitution,
-                         "AB": cross(phase_A.restitution, phase_B.restitution, restitution_AB)},
-            friction={"AA": phase_A.friction, "BB": phase_B.friction,
-                      "AB": cross(phase_A.friction, phase_B.friction, friction_AB)},
-            tangential_restitution={"AA": phase_A.tangential_restitution, "BB": phase_B.tangential_restitution,
-                                    "AB": cross(phase_A.tangential_restitution, phase_B.tangential_restitution,
-                                                tangential_restitution_AB)},
-            **kw)
-
-    # ---- kinematics shared by both theories
-    def volume_fractions(self, nu, x):
-        """(ν_A, ν_B) of a mixture of total volume fraction ν and segregation parameter x."""
-        _check_nu(nu)
-        _check_x(x)
-        nu, x = np.asarray(nu), np.asarray(x)
-        n = nu / (self.v["A"] * (0.5 + x) + self.v["B"] * (0.5 - x))
-        return self.v["A"] * n * (0.5 + x), self.v["B"] * n * (0.5 - x)
-
-    def segregation_parameter(self, nu_A, nu_B):
-        """x ≡ (n_A − n_B)/(2n) (after Eq. 3.56)."""
-        nA, nB = np.asarray(nu_A) / self.v["A"], np.asarray(nu_B) / self.v["B"]
-        return 0.5 * (nA - nB) / (nA + nB)
-
-    def describe(self) -> dict:
-        d = super().describe()
-        d.update(size_ratio=self.size_ratio, mass_ratio=self.mass_ratio,
-                 restitution=dict(self.restitution), e_eff=dict(self.e_eff))
-        return d
 
 
 # --------------------------------------------------------------------------- exact theory
@@ -216,8 +82,8 @@ class ExactMixtureTheory(MixtureTheory):
     validity: ClassVar[dict] = {"nu": (0.0, 0.5), "e_eff": (0.5, 1.0), "size_ratio": (0.5, 2.0)}
 
     def __init__(self, size_ratio=1.0, mass_ratio=1.0, restitution=0.9, friction=0.0,
-                 tangential_restitution=0.0, diffusion_terms=2):
-        super().__init__(size_ratio, mass_ratio, restitution, friction, tangential_restitution)
+                 tangential_restitution=0.0, diffusion_terms=2, effective_restitution=None):
+        super().__init__(size_ratio, mass_ratio, restitution, friction, tangential_restitution, effective_restitution)
         if diffusion_terms not in (1, 2):
             raise SceneError("diffusion_terms", diffusion_terms, "1 or 2 (Sonine terms of the diffusion coefficient)")
         self.diffusion_terms = diffusion_terms
@@ -548,7 +414,7 @@ def no_segregation_mass_ratio(nu, diffusion_terms=1):
     """Eq. (3.66), corrected: δm/δr = −R(ν)/c_m(ν) at which the simplified theory predicts no
     segregation in a temperature gradient (no body force). ≈ 0.35-0.385 for 0.2 ≤ ν ≤ 0.55
     (the thesis: "≈ 0.38 when ν > 0.2"); −4/21 in the dilute limit."""
-    _check_nu(nu)
+    check_nu(nu)
     return -R_coefficient(nu, diffusion_terms) / mass_coefficient(nu, diffusion_terms)
 
 
@@ -575,9 +441,9 @@ class SimplifiedMixtureTheory(MixtureTheory):
                                 "e_eff": (0.5, 1.0)}
 
     def __init__(self, size_ratio=1.0, mass_ratio=1.0, restitution=0.9, friction=0.0,
-                 tangential_restitution=0.0, x_bar=0.0, diffusion_terms=1):
-        super().__init__(size_ratio, mass_ratio, restitution, friction, tangential_restitution)
-        _check_x(x_bar, "x_bar")
+                 tangential_restitution=0.0, x_bar=0.0, diffusion_terms=1, effective_restitution=None):
+        super().__init__(size_ratio, mass_ratio, restitution, friction, tangential_restitution, effective_restitution)
+        check_x(x_bar, "x_bar")
         if diffusion_terms not in (1, 2):
             raise SceneError("diffusion_terms", diffusion_terms, "1 or 2")
         self.x_bar = float(x_bar)
@@ -586,7 +452,7 @@ class SimplifiedMixtureTheory(MixtureTheory):
     def _x(self, x):
         if x is None:
             return self.x_bar
-        _check_x(x)
+        check_x(x)
         return x
 
     # ---- (3.56)-(3.59), in the units of closures/transport.py with ρ_ref, r_AB, w
@@ -625,14 +491,14 @@ class SimplifiedMixtureTheory(MixtureTheory):
 
     def x_gradient(self, x, nu, dlnw_dy, g_over_w2=0.0):
         """dx/dy (re-derived Eq. 3.60) for ℓ = (1/w) dw/dy and g/w² (g towards −y), in 1/r_AB."""
-        _check_x(x)
+        check_x(x)
         return 0.25 * (1.0 - 4.0 * x**2) * self.log_ratio_gradient(nu, dlnw_dy, g_over_w2)
 
     def log_ratio_gradient(self, nu, dlnw_dy, g_over_w2=0.0):
         """d ln(n_A/n_B)/dy = 4/(1 − 4x²) dx/dy = −2{ℓ[R δr + c_m δm] + (g/w²)[δm + b_r δr]} (the
         re-derived 3.60 without its factor (1 − 4x²)/2, which holds no information near x = ±½).
         ``g_over_w2`` may be an array: in an annulus g → −u²/r (§3.2.3, "replace g in (3.63)")."""
-        _check_nu(nu)
+        check_nu(nu)
         dr, dm = self.delta_r, self.delta_m
         bracket = (dlnw_dy * (R_coefficient(nu, self.diffusion_terms) * dr
                               + mass_coefficient(nu, self.diffusion_terms) * dm)
@@ -641,7 +507,7 @@ class SimplifiedMixtureTheory(MixtureTheory):
 
     def nu_tilde(self, nu_bar, number_fraction_bar):
         """(ν̃_A, ν̃_B) of (3.62): ν̃_i ≡ ν̄_i n̄/n̄_i = v_i n̄ (the printed ν̄n̄/n̄_i lacks the index i)."""
-        _check_nu(nu_bar, "nu_bar")
+        check_nu(nu_bar, "nu_bar")
         X = np.asarray(number_fraction_bar)
         if not np.all((np.real(X) > 0) & (np.real(X) < 1)):
             raise SceneError("number_fraction_bar", number_fraction_bar, "a species number fraction in (0, 1)")
@@ -668,7 +534,7 @@ class SimplifiedMixtureTheory(MixtureTheory):
         n/n̄ = 2[ν − (ν̃_A − ν̃_B)ζ]/(ν̃_A + ν̃_B). In β form: −ℓ[2ζ(1 + 4G + β_g + β_mδm)/(1 + 4G + 4νH)
         + (ν + 2ν̃_Bζ)(ν − 2ν̃_Aζ)/([ν − (ν̃_A − ν̃_B)ζ](ν̃_A + ν̃_B)) (Rδr + c_mδm + 2β_g(δm + b_rδr))].
         """
-        _check_nu(nu)
+        check_nu(nu)
         tA, tB = nu_tilde
         x = self.x_from_zeta(zeta, nu, nu_tilde)
         G, H = G_cs(nu), H_cs(nu)

@@ -6,11 +6,11 @@ from typing import ClassVar
 
 import numpy as np
 
-from granulex.base import RadialDistribution
-from granulex.numerics import cwhere
+from granulex.core.numerics import cwhere
+from granulex.physics.closures import RadialDistribution
 
 
-def _carnahan_starling(nu):
+def carnahan_starling(nu):
     """Eq. (3.11): g₀,CS = (2 − ν) / (2 (1 − ν)³)."""
     return (2.0 - nu) / (2.0 * (1.0 - nu) ** 3)
 
@@ -28,7 +28,7 @@ class CarnahanStarling(RadialDistribution):
     nu_max: ClassVar[float] = 0.999
 
     def g0(self, nu):
-        return _carnahan_starling(nu)
+        return carnahan_starling(nu)
 
 
 class CarnahanStarlingTorquato(RadialDistribution):
@@ -46,8 +46,8 @@ class CarnahanStarlingTorquato(RadialDistribution):
     nu_max: ClassVar[float] = 0.64
 
     def g0(self, nu):
-        frozen = _carnahan_starling(self.nu_f) * (self.nu_c - self.nu_f) / (self.nu_c - nu)
-        return cwhere(np.real(nu) < self.nu_f, _carnahan_starling(nu), frozen)
+        frozen = carnahan_starling(self.nu_f) * (self.nu_c - self.nu_f) / (self.nu_c - nu)
+        return cwhere(np.real(nu) < self.nu_f, carnahan_starling(nu), frozen)
 
 
 class LunSavage(RadialDistribution):
