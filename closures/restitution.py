@@ -6,7 +6,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from granulex.base import EffectiveRestitution
+from granulex.physics.closures import EffectiveRestitution
 
 
 def jenkins_zhang_mu0(e, mu, beta0):

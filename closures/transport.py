@@ -6,7 +6,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from granulex.base import TransportCoefficients
+from granulex.physics.closures import TransportCoefficients
 
 SQRT_PI = np.sqrt(np.pi)
 

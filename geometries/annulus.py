@@ -6,9 +6,9 @@ from typing import ClassVar
 
 from attrs import define
 
-from granulex import units
-from granulex.base import Geometry
-from granulex.errors import SceneError
+from granulex.core import units
+from granulex.core.errors import SceneError
+from granulex.physics.geometry import Geometry
 
 
 @define(frozen=True)
@@ -37,23 +37,23 @@ class CouetteAnnulus(Geometry):
     def depth(self):
         return self.side_wall_gap
 
-    def _flow_radii(self, sigma, bump_diameters):
-        r_in = self.inner_radius / sigma + 0.5 * (bump_diameters[0] + 1.0)
-        r_out = self.outer_radius / sigma - 0.5 * (bump_diameters[1] + 1.0)
+    def _flow_radii(self, sigma, boundaries):
+        r_in = self.inner_radius / sigma + boundaries[0].centre_offset
+        r_out = self.outer_radius / sigma - boundaries[1].centre_offset
         return r_in, r_out
 
-    def flow_width(self, sigma, bump_diameters):
-        r_in, r_out = self._flow_radii(sigma, bump_diameters)
+    def flow_width(self, sigma, boundaries):
+        r_in, r_out = self._flow_radii(sigma, boundaries)
         if r_out <= r_in:
             raise SceneError("geometry.outer_radius", self.outer_radius,
                              "a radius larger than inner_radius + (d_i + d_o)/2 + σ")
         return r_out - r_in
 
-    def flow_inner_radius(self, sigma, bump_diameters):
-        return self._flow_radii(sigma, bump_diameters)[0]
+    def flow_inner_radius(self, sigma, boundaries):
+        return self._flow_radii(sigma, boundaries)[0]
 
-    def wall_speed_factor(self, which, sigma, bump_diameters):
-        r_flow = self._flow_radii(sigma, bump_diameters)[which]
+    def wall_speed_factor(self, which, sigma, boundaries):
+        r_flow = self._flow_radii(sigma, boundaries)[which]
         r_wall = (self.inner_radius, self.outer_radius)[which] / sigma
         return r_flow / r_wall
 

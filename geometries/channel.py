@@ -6,9 +6,10 @@ from typing import ClassVar
 
 from attrs import define
 
-from granulex import units
-from granulex.base import Geometry
-from granulex.errors import SceneError
+from granulex.core import units
+from granulex.core.errors import SceneError
+from granulex.physics.boundaries import ImposedPlane
+from granulex.physics.geometry import Geometry
 
 
 @define(frozen=True)
@@ -20,9 +21,11 @@ class RectilinearChannel(Geometry):
     sphere centres is W = Z − σ and the depth-averaged equations (3.24)-(3.30) apply;
     without them the flow is periodic in z.
 
-    Between two imposed-state planes (thesis Fig. 3.11; ``walls.*.type = "imposed_state"``)
-    give ``plane_separation`` instead of ``bump_centre_separation``: a plane sits at sphere
-    centres and counts as d = −σ in the rule above, so H = plane separation/σ.
+    In general the flow spans H = Y − c₀ − c₁ with c the boundaries' centre offsets
+    ((d + σ)/2 for bumps of diameter d). Between two imposed-state planes (thesis Fig. 3.11;
+    ``walls.*.type = "imposed_state"``) give ``plane_separation`` instead of
+    ``bump_centre_separation``: a plane sits at sphere centres (c = 0), so H = plane
+    separation/σ.
     """
 
     bump_centre_separation: float  # Y [m] (or the plane separation)
@@ -39,11 +42,11 @@ class RectilinearChannel(Geometry):
     def depth(self):
         return self.side_wall_gap
 
-    def flow_width(self, sigma, bump_diameters):
-        if self.between_planes and tuple(bump_diameters) != (-1.0, -1.0):
+    def flow_width(self, sigma, boundaries):
+        if self.between_planes and not all(isinstance(b, ImposedPlane) for b in boundaries):
             raise SceneError("geometry.plane_separation", self.bump_centre_separation,
                              "two bounding walls of type 'imposed_state' (or give bump_centre_separation)")
-        H = (self.bump_centre_separation - 0.5 * sum(bump_diameters) * sigma - sigma) / sigma
+        H = (self.bump_centre_separation - sum(b.centre_offset for b in boundaries) * sigma) / sigma
         if H <= 0:
             raise SceneError("geometry.bump_centre_separation", self.bump_centre_separation,
                              "a separation larger than (d0 + d1)/2 + σ, so that spheres fit between the bumps")

@@ -1,8 +1,9 @@
 """Wall flux models of Chapter 2: bumpy frictionless walls, flat frictional walls, and their
 superposition at bumpy frictional walls.
 
-All functions are dimensionless (velocities in U; see :class:`granulex.base.Wall`) and
-complex-safe. ``v`` is the velocity of the wall relative to the flow; ``w = √T``.
+All functions are dimensionless (velocities in U; see
+:class:`granulex.physics.boundaries.Wall`) and complex-safe. ``v`` is the velocity of the
+wall relative to the flow; ``w = √T``.
 """
 
 from __future__ import annotations
@@ -12,10 +13,11 @@ from typing import ClassVar
 import numpy as np
 from attrs import define, field
 
-from granulex import units
-from granulex.base import SolidPhase, Wall
-from granulex.errors import MISSING, SceneError
-from granulex.numerics import cmin, csign
+from granulex.core import units
+from granulex.core.errors import SceneError
+from granulex.core.numerics import cmin, csign
+from granulex.physics.boundaries import Wall
+from granulex.physics.phases import SolidPhase
 
 from ._generated import bumpy_kernels, sphere_kernels
 
@@ -52,6 +54,10 @@ class BumpyFrictionlessWall(Wall):
     @property
     def inelastic(self) -> bool:
         return self.restitution < 1.0
+
+    @property
+    def centre_offset(self) -> float:
+        return 0.5 * (self.bump_diameter + 1.0)
 
     @property
     def sin_theta(self) -> float:
@@ -224,6 +230,10 @@ class SuperposedWall(Wall):
     def inelastic(self) -> bool:
         return self.bumps.inelastic
 
+    @property
+    def centre_offset(self) -> float:
+        return self.bumps.centre_offset
+
     def normal_stress_factor(self, v, w):
         return self.bumps.normal_stress_factor(v, w)
 
@@ -295,6 +305,10 @@ class RandomSphereWall(Wall):
         return float((self.bump_diameter + self.gap) / (self.bump_diameter + 1.0))
 
     @property
+    def centre_offset(self) -> float:
+        return 0.5 * (self.bump_diameter + 1.0)
+
+    @property
     def inelastic(self) -> bool:
         return self.restitution < 1.0
 
@@ -328,79 +342,3 @@ class RandomSphereWall(Wall):
         s = units.quantity(f"{prefix}.bump_gap", t.get("bump_gap", "0 m"), "[length]", nonnegative=True)
         sigma = particles.diameter
         return cls(float(d.magnitude) / sigma, float(s.magnitude) / sigma, _restitution(prefix, t))
-
-
-PLANE_KEYS = ("type", "velocity", "fluctuation_velocity", "granular_temperature")
-
-
-@define(frozen=True)
-class ImposedStateWall(Wall):
-    """A plane across the flow where u and T are imposed instead of a wall condition
-    (thesis §3.2.3, Fig. 3.11: "we set the values of u and T measured in the simulations at
-    y/Y = 0.1 and 0.55"), so that an interior region is solved without the walls' influence.
-
-    Scene keys: ``velocity`` (u at the plane, m/s, required) and exactly one of
-    ``fluctuation_velocity`` (√T, m/s; for a binary mixture w = (T/m̄)^½ with m̄ = m_AB/2,
-    the model's fluctuation velocity) or ``granular_temperature`` (T per unit mass, m²/s²,
-    the square of it). The plane lies at sphere-centre positions: it *is* the flow boundary.
-    The geometries place the flow boundary (d + σ)/2 from a wall's reference line
-    (H = Y − (d₀ + d₁)/2 − σ in a channel), so a plane counts as d = −σ
-    (``bump_diameter`` = −1 in σ): between two planes H is their separation.
-
-    There is no flux model: :meth:`stress_ratio` and :meth:`energy_flux` are zero
-    placeholders, and :class:`granulex.planes.ImposedPlanes` turns the end node's u and T
-    rows into Dirichlet rows and recovers the stress and energy flux through the plane
-    from the half-cell balances.
-    """
-
-    fluctuation_velocity: float  # √T at the plane [m/s]
-    name: ClassVar[str] = "imposed_state"
-    reference: ClassVar[str] = "§3.2.3, Fig. 3.11 (u and T imposed at y/Y = 0.1 and 0.55)"
-    bump_diameter: ClassVar[float] = -1.0  # see the class docstring: the plane is the flow boundary
-
-    def __attrs_post_init__(self):
-        if not (isinstance(self.fluctuation_velocity, (int, float)) and self.fluctuation_velocity > 0
-                and np.isfinite(self.fluctuation_velocity)):
-            raise SceneError("fluctuation_velocity", self.fluctuation_velocity, "a positive fluctuation velocity √T")
-
-    @property
-    def imposed_fluctuation_velocity(self) -> float:
-        return self.fluctuation_velocity
-
-    @property
-    def inelastic(self) -> bool:
-        return False
-
-    def normal_stress_factor(self, v, w):
-        return 0.0 * v
-
-    def stress_ratio(self, v, w):
-        return 0.0 * v
-
-    def energy_flux(self, v, w):
-        return 0.0 * v
-
-    def describe(self):
-        return {"type": self.name, "reference": self.reference,
-                "fluctuation_velocity_m_per_s": self.fluctuation_velocity}
-
-    @classmethod
-    def from_table(cls, t: dict, prefix: str, particles: SolidPhase):
-        for key in t:
-            if key not in PLANE_KEYS:
-                raise SceneError(f"{prefix}.{key}", t[key], f"no such field for an imposed_state plane "
-                                                            f"(known: {', '.join(PLANE_KEYS)})")
-        if "velocity" not in t:
-            raise SceneError(f"{prefix}.velocity", MISSING, "the mean velocity u imposed at the plane")
-        given = [k for k in ("fluctuation_velocity", "granular_temperature") if k in t]
-        if len(given) != 1:
-            raise SceneError(f"{prefix}.fluctuation_velocity", t.get("fluctuation_velocity", MISSING),
-                             "exactly one of fluctuation_velocity (√T, m/s) and granular_temperature (T, m²/s²)")
-        if given[0] == "fluctuation_velocity":
-            w = units.quantity(f"{prefix}.fluctuation_velocity", t["fluctuation_velocity"], "[length] / [time]",
-                               positive=True).magnitude
-        else:
-            T = units.quantity(f"{prefix}.granular_temperature", t["granular_temperature"],
-                               "[length] ** 2 / [time] ** 2", positive=True).magnitude
-            w = np.sqrt(T)
-        return cls(float(w))

@@ -1,5 +1,5 @@
 """The alternating-direction line iteration of the thesis, Appendix C.3, as an independent
-baseline for the 2-D cross-section model (:class:`granulex.cross_section.CrossSectionModel`).
+baseline for the 2-D cross-section model (:class:`granulex.models.cross_section.CrossSectionModel`).
 
 Equations (3.18), (3.21) in the generic forms (C.21)-(C.22)
 
@@ -42,7 +42,7 @@ trapezoidal cross-section mean of ν(P/T_{j,i}) (the production's quadrature). N
 (ν_{j,i}, ln P) together — P̃(ν) = P/T at each node and m = ν̄ — warm-started from the
 previous iterate, to |P̃(ν) − P/T| ≤ 1e-13 P/T and |m − ν̄| ≤ 1e-14; the first call (and any
 step leaving (0, ν_max)) uses Newton on ln P alone with the exact inversion ν(P/T) of
-:func:`granulex.model.volume_fraction` at every step, kept in a bracket by bisection.
+:func:`granulex.physics.eos.volume_fraction` at every step, kept in a bracket by bisection.
 
 Stopping rule ("identical to those in one dimension", C.2): max-norm changes of u, w and ν
 between successive iterates k → k + 1 below ε_u, ε_w, ε_ν, tested at step [10], i.e. over
@@ -71,8 +71,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import GranulexError, SceneError
-from ..model import Model, Problem, volume_fraction
+from ..core.errors import GranulexError, SceneError
+from ..models.single_1d import SingleSpecies1D
+from ..physics.eos import volume_fraction
+from ..physics.problem import FlowProblem
 from .picard import COMPLEX_STEP, BaselineResult, _as_problem, ddx, secant_ratio, tridiagonal_solve
 
 DEFAULT_RELAX = (1.0, 0.5, 0.25)
@@ -101,9 +103,9 @@ class ADIResult(BaselineResult):
 
 
 class ADIScheme:
-    """The discrete operators and line sweeps of Appendix C.3 for one :class:`Problem`."""
+    """The discrete operators and line sweeps of Appendix C.3 for one :class:`FlowProblem`."""
 
-    def __init__(self, problem: Problem, ny: int, nz: int):
+    def __init__(self, problem: FlowProblem, ny: int, nz: int):
         if problem.W is None:
             raise SceneError("geometry.side_wall_gap", None, "side walls: the cross-section baseline needs them")
         if problem.metric != "planar":
@@ -358,7 +360,7 @@ class ADIScheme:
     # ------------------------------------------------------------------ guesses
     def initial_guess(self):
         """The 1-D production model's simple guess (linear u, uniform T), uniform in z."""
-        model = Model(self.problem, self.ny)
+        model = SingleSpecies1D(self.problem, self.ny)
         u, lnT, _, _ = model.unpack(model.initial_guess())
         ones = np.ones(self.nz + 1)
         return u[:, None] * ones, np.exp(0.5 * lnT)[:, None] * ones

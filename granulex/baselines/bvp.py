@@ -11,7 +11,7 @@ Unknowns (x from the wall at x = 0, r = r₀ + x in the annulus):
 * ln P in the annulus, where (3.31) makes it vary; in the channel P is uniform (3.24) and
   its (unknown) level ln P is a parameter of the problem;
 * I, the volume-fraction integral (3.29)/(3.34), with ν = ν(P/T) from the equation of
-  state (3.6) inverted exactly (:func:`granulex.model.volume_fraction`).
+  state (3.6) inverted exactly (:func:`granulex.physics.eos.volume_fraction`).
 
 Equations (η = η̂(ν)√T, κ = κ̂(ν)√T, F = side-wall traction/W + ν Fr, S = the energy sources):
 
@@ -38,8 +38,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_bvp
 
-from ..errors import GranulexError
-from ..model import Model, Problem, volume_fraction
+from ..core.errors import GranulexError
+from ..models.single_1d import SingleSpecies1D
+from ..physics.eos import volume_fraction
+from ..physics.problem import FlowProblem
 from .picard import BaselineResult, _as_problem, ddx, has_effect, side_wall_terms, solve_picard
 
 COMPLEX_STEP = 1e-30
@@ -48,7 +50,7 @@ COMPLEX_STEP = 1e-30
 class FirstOrderSystem:
     """Right-hand side and boundary conditions of the 1-D problem, in scaled unknowns."""
 
-    def __init__(self, problem: Problem):
+    def __init__(self, problem: FlowProblem):
         self.problem = problem
         self.cyl = problem.metric == "cylindrical"
         self.names = ["u", "tau", "T", "q"] + (["lnP"] if self.cyl else []) + ["I"]
@@ -208,7 +210,7 @@ def solve_bvp_baseline(scene_or_problem, tol: float = 1e-8, jac: str | None = "c
     elif guess != "simple":
         raise GranulexError(f"guess = {guess!r}: expected 'picard', 'simple' or a BaselineResult")
     if guess == "simple":
-        model = Model(pb, nodes - 1)
+        model = SingleSpecies1D(pb, nodes - 1)
         u, lnT, lnP, I = model.unpack(model.initial_guess())
         x = model.x
         y0, p0 = _guess_from(system, x, u, np.exp(0.5 * lnT), I, np.exp(lnP))

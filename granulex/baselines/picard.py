@@ -1,6 +1,6 @@
 """The Picard iteration of the thesis, Appendix C.2, as an independent baseline.
 
-The 1-D fully developed equations the production :class:`granulex.model.Model` solves —
+The 1-D fully developed equations the production :class:`granulex.models.single_1d.SingleSpecies1D` solves —
 the depth-averaged rectilinear channel (3.25), (3.26), (3.30) with side walls and body
 force, and the annulus (3.32), (3.33), (3.35) — are written in the generic linear forms
 (C.10)-(C.12)
@@ -69,8 +69,11 @@ import numpy as np
 from scipy.linalg import solve_banded
 from scipy.optimize import brentq
 
-from ..errors import ConvergenceError, GranulexError
-from ..model import Model, Problem, problem_from_scene, volume_fraction
+from ..core.errors import ConvergenceError, GranulexError
+from ..io.convert import problem_from_scene
+from ..models.single_1d import SingleSpecies1D
+from ..physics.eos import volume_fraction
+from ..physics.problem import FlowProblem
 
 COMPLEX_STEP = 1e-30
 
@@ -162,9 +165,9 @@ def secant_ratio(fn, v, w):
     return ratio
 
 
-def side_wall_terms(problem: Problem, u, w, P, eta):
+def side_wall_terms(problem: FlowProblem, u, w, P, eta):
     """Depth-averaged side-wall traction sum (τ⁺ − τ⁻)/W, flux Σq/W and shear production of
-    (3.25)-(3.28), as the production :class:`granulex.effects.SideWalls` defines them."""
+    (3.25)-(3.28), as the production :class:`granulex.physics.dry_effects.SideWalls` defines them."""
     W = problem.W
     front, rear = (wall.stress_ratio(-u, w) * P for wall in problem.side_walls)
     force = (front + rear) / W
@@ -173,18 +176,18 @@ def side_wall_terms(problem: Problem, u, w, P, eta):
     return force, flux, production
 
 
-def has_effect(problem: Problem, name: str) -> bool:
+def has_effect(problem: FlowProblem, name: str) -> bool:
     return name in problem.active_effects
 
 
-def pressure_slope(problem: Problem, nu):
+def pressure_slope(problem: FlowProblem, nu):
     """dP̃/dν of the equation of state P̃(ν) = P/(ρ_s T), by complex step."""
     rd, tr = problem.radial_distribution, problem.transport
     z = np.asarray(nu, dtype=float) + COMPLEX_STEP * 1j
     return np.imag(tr.pressure(z, rd.G(z))) / COMPLEX_STEP
 
 
-def nu_from_eos(problem: Problem, p_over_T, eos: str):
+def nu_from_eos(problem: FlowProblem, p_over_T, eos: str):
     if eos == "exact":
         return volume_fraction(problem, p_over_T)
     if eos == "fit":  # Appendix C (C.8) as the transport closure provides it
@@ -228,15 +231,15 @@ class BaselineResult:
         return self
 
 
-def _as_problem(obj) -> Problem:
-    return obj if isinstance(obj, Problem) else problem_from_scene(obj)
+def _as_problem(obj) -> FlowProblem:
+    return obj if isinstance(obj, FlowProblem) else problem_from_scene(obj)
 
 
 # ------------------------------------------------------------------ the scheme
 class PicardScheme:
-    """The discrete operators of Appendix C.2 for one :class:`Problem` on ``n`` intervals."""
+    """The discrete operators of Appendix C.2 for one :class:`FlowProblem` on ``n`` intervals."""
 
-    def __init__(self, problem: Problem, n: int, volume="integral", volume_equation="printed", eos="exact"):
+    def __init__(self, problem: FlowProblem, n: int, volume="integral", volume_equation="printed", eos="exact"):
         if n < 4:
             raise GranulexError(f"n = {n}: expected at least 4 intervals")
         if volume not in ("integral", "pressure"):
@@ -455,7 +458,7 @@ def solve_picard(scene_or_problem, n: int = 128, tol=1e-10, max_iter: int = 2000
         raise GranulexError(f"relax = {relax}: expected 0 < ω ≤ 1")
     scheme = PicardScheme(pb, n, volume, volume_equation, eos)
     if guess is None:
-        model = Model(pb, n)
+        model = SingleSpecies1D(pb, n)
         u0, lnT, _, I0 = model.unpack(model.initial_guess())
         u0, w0, I0 = u0.copy(), np.exp(0.5 * lnT), I0.copy()
     else:

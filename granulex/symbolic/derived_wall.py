@@ -16,9 +16,10 @@ from typing import ClassVar
 import sympy as sp
 from attrs import define
 
-from .. import units
-from ..base import SolidPhase, Wall
-from ..errors import SceneError
+from ..core import units
+from ..core.errors import SceneError
+from ..physics.boundaries import Wall
+from ..physics.phases import SolidPhase
 from . import bumpy
 from .bump_geometry import BumpGeometry, SphericalCaps
 
@@ -57,6 +58,10 @@ class DerivedBumpyWall(Wall):
     @property
     def inelastic(self) -> bool:
         return self.restitution < 1.0
+
+    @property
+    def centre_offset(self) -> float:
+        return 0.5 * (self.bump_diameter + 1.0)
 
     def normal_stress_factor(self, v, w):
         return kernels(self.geometry)[2](v, w, self.sin_theta, self.restitution)

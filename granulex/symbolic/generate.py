@@ -16,7 +16,7 @@ TARGETS = {spec.file: partial(generate_bumpy_kernels, geometry) for geometry, sp
 
 
 def generated_dir() -> Path:
-    from .. import registry
+    from ..core import registry
 
     # the plug-in package that uses the kernels, found through the registry
     wall = registry.resolve("granulex.walls", "bumpy_frictionless")

@@ -47,6 +47,8 @@ from pathlib import Path
 import numpy as np
 from scipy import integrate, special
 
+from ..core import registry
+
 SQRT_2_PI = np.sqrt(2.0 / np.pi)
 _PDF0 = 1.0 / np.sqrt(2.0 * np.pi)
 
@@ -178,9 +180,7 @@ def monte_carlo_integrals(v_over_sqrtT: float, sin_theta: float, samples: int = 
 # ----------------------------------------------------------------------------- closed forms
 def closed_form_wall(sin_theta: float, e_w: float):
     """A :class:`BumpyFrictionlessWall` with the given sin θ (gap 0, d/σ = sin θ/(1 − sin θ))."""
-    # resolved by name through the plug-in registry: the core package never imports plug-ins
-    from granulex import registry
-
+    # resolved by name through the plug-in registry: granulex never imports a plug-in
     BumpyFrictionlessWall = registry.resolve("granulex.walls", "bumpy_frictionless")
     s = float(sin_theta)
     wall = BumpyFrictionlessWall(1.0, 1.0, e_w) if s == 1.0 else BumpyFrictionlessWall(s / (1.0 - s), 0.0, e_w)

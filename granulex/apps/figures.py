@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SceneError
+from ..core.errors import SceneError
 
 def _save(fig, path, title: str, fontsize: int = 9):
     """Title, lay out, write the PNG and release the figure."""
@@ -33,8 +33,8 @@ def figure_3_3(path, points: int = 64):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .scene import load_scene
-    from .solver import solve
+    from ..io.api import solve
+    from ..io.scene import load_scene
 
     one_d = solve(load_scene("rectilinear_fig3_2"), n=points)
     two_d = solve(load_scene("cross_section_fig3_2"), n=points)
@@ -79,11 +79,11 @@ def gas_figure(path, number: str, points: int = 64):
     import attrs
     import matplotlib.pyplot as plt
 
-    from .errors import ConvergenceError
-    from .gas import ClosureValidityWarning, scene_with_groups
-    from .model import problem_from_scene
-    from .scene import load_scene
-    from .solver import solve
+    from ..core.errors import ClosureValidityWarning, ConvergenceError
+    from ..gas.scene import scene_with_groups
+    from ..io.api import solve
+    from ..io.convert import problem_from_scene
+    from ..io.scene import load_scene
 
     what, cases, with_nu = GAS_FIGURES[number]
     fig, axes = plt.subplots(1, 2 if with_nu else 1, figsize=(8.4 if with_nu else 4.8, 3.8), squeeze=False)
@@ -102,7 +102,8 @@ def gas_figure(path, number: str, points: int = 64):
             failed.append(label)
             continue
         out[label] = sol
-        Y = problem_from_scene(scene).Y_prime  # Γσ = Uσ/Y'
+        pb = problem_from_scene(scene)
+        Y = pb.part("gas").Y_prime(pb.H)  # Γσ = Uσ/Y'
         axes[0, 0].plot(2.0 * Y * sol.sqrtT_over_U, sol.x_over_H, label=label)
         if with_nu:
             axes[0, 1].plot(sol.nu, sol.x_over_H, label=label)
@@ -140,9 +141,10 @@ def mixture_figure(path, number: str, points: int = 64):
     import matplotlib.pyplot as plt
     import tomllib
 
-    from .errors import ConvergenceError
-    from .scene import Scene, example_text
-    from .solver import solve
+    from ..core.errors import ConvergenceError
+    from ..io.api import solve
+    from ..io.examples import example_text
+    from ..io.scene import Scene
 
     example, what = MIXTURE_FIGURES[number]
     d = tomllib.loads(example_text(example))
@@ -175,6 +177,7 @@ def mixture_figure(path, number: str, points: int = 64):
     return sols
 
 
+_APP = "granulex.apps.figures"  # the figures drawn by this module
 FIGURES = {
     "2.2": ("granulex.verification.bumpy_quadrature", "figure_2_2",
             "stress ratio and heat flux at smooth bumpy walls: large-slip theory, quadrature, Richman & Chou"),
@@ -182,17 +185,17 @@ FIGURES = {
     "2.6": ("granulex.symbolic.flat_figures", "figure_2_6", "flat frictional wall, disks (§2.2)"),
     "2.8": ("granulex.symbolic.bumpy_frictional", "figure_2_8", "bumpy frictional wall, planar flows (§2.3)"),
     "2.9": ("granulex.symbolic.bumpy_frictional", "figure_2_9", "3-D spheres at bumpy frictional walls (§2.4)"),
-    "3.3": ("granulex.figures", "figure_3_3", "2-D cross section averaged over z vs the depth-averaged equations"),
-    "3.8": ("granulex.figures", "mixture_figure", "binary mixture, both theories: density ratio", {"number": "3.8"}),
-    "3.9": ("granulex.figures", "mixture_figure", "binary mixture, both theories: size ratio", {"number": "3.9"}),
-    "3.10": ("granulex.figures", "mixture_figure", "binary mixture, both theories: no segregation", {"number": "3.10"}),
-    "3.11": ("granulex.figures", "mixture_figure", "binary mixture, both theories: imposed planes", {"number": "3.11"}),
-    "3.12": ("granulex.figures", "mixture_figure", "binary mixture, both theories: Couette cell", {"number": "3.12"}),
-    "4.3": ("granulex.figures", "gas_figure", "gas-particle flow: granular temperature against St'", {"number": "4.3"}),
-    "4.7": ("granulex.figures", "gas_figure", "gas-particle flow: granular temperature against Re'", {"number": "4.7"}),
-    "4.10": ("granulex.figures", "gas_figure", "gas-particle flow: effect of the mean volume fraction",
+    "3.3": (_APP, "figure_3_3", "2-D cross section averaged over z vs the depth-averaged equations"),
+    "3.8": (_APP, "mixture_figure", "binary mixture, both theories: density ratio", {"number": "3.8"}),
+    "3.9": (_APP, "mixture_figure", "binary mixture, both theories: size ratio", {"number": "3.9"}),
+    "3.10": (_APP, "mixture_figure", "binary mixture, both theories: no segregation", {"number": "3.10"}),
+    "3.11": (_APP, "mixture_figure", "binary mixture, both theories: imposed planes", {"number": "3.11"}),
+    "3.12": (_APP, "mixture_figure", "binary mixture, both theories: Couette cell", {"number": "3.12"}),
+    "4.3": (_APP, "gas_figure", "gas-particle flow: granular temperature against St'", {"number": "4.3"}),
+    "4.7": (_APP, "gas_figure", "gas-particle flow: granular temperature against Re'", {"number": "4.7"}),
+    "4.10": (_APP, "gas_figure", "gas-particle flow: effect of the mean volume fraction",
              {"number": "4.10"}),
-    "4.11": ("granulex.figures", "gas_figure", "gas-particle flow: effect of the channel width", {"number": "4.11"}),
+    "4.11": (_APP, "gas_figure", "gas-particle flow: effect of the channel width", {"number": "4.11"}),
     "B.1": ("granulex.symbolic.flat_figures", "figure_B_1", "flat walls, Appendix B"),
     "B.2": ("granulex.symbolic.flat_figures", "figure_B_2", "flat walls, Appendix B"),
 }

@@ -1,6 +1,6 @@
 """Work–precision benchmark: what a digit of accuracy costs, for each method, in one run.
 
-``granulex bench [--quick] [--out DIR]`` (or ``python -m granulex.bench``) solves a fixed
+``granulex bench [--quick] [--out DIR]`` (or ``python -m granulex.apps.bench``) solves a fixed
 set of scenes with the default solver and the baselines of Appendix C over a range of
 resolutions or tolerances, measures the true error against a reference (Richardson
 extrapolation of the finest default solutions, checked against a tight ``solve_bvp`` in
@@ -26,9 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .model import problem_from_scene
-from .scene import load_scene
-from .solver import solve
+from ..io.api import solve
+from ..io.convert import problem_from_scene
+from ..io.scene import load_scene
 
 FIELDS = ("u", "w", "nu")
 ONE_D = ("rectilinear_fig3_2", "symmetric_couette", "couette_fig3_5")
@@ -62,7 +62,7 @@ def _newton_1d(problem, n, model=None):
 
 
 def _picard(problem, n):
-    from .baselines.picard import solve_picard
+    from ..baselines.picard import solve_picard
 
     res = solve_picard(problem, n=n, tol=1e-10)
     return res.x_over_H, res.fields(), bool(res.converged)
@@ -70,7 +70,7 @@ def _picard(problem, n):
 
 def _bvp(jac):
     def run(problem, tol):
-        from .baselines.bvp import solve_bvp_baseline
+        from ..baselines.bvp import solve_bvp_baseline
 
         res = solve_bvp_baseline(problem, tol=tol, jac=jac)
         return res.x_over_H, res.fields(), bool(res.converged)
@@ -86,7 +86,7 @@ def _newton_2d(problem, grid):
 
 
 def _adi(problem, grid):
-    from .baselines.adi import solve_adi
+    from ..baselines.adi import solve_adi
 
     res = solve_adi(problem, *grid)
     grid_axes = (res.y / problem.H, res.z / problem.W)

@@ -14,11 +14,12 @@ import sys
 import tomllib
 from pathlib import Path
 
-from . import registry
-from .errors import ConvergenceError, GranulexError, SceneError
+from ..core import registry
+from ..core.errors import ConvergenceError, GranulexError, SceneError
+from ..io.api import solve
+from ..io.examples import example_names, example_path, example_summary
+from ..io.scene import load_scene
 from .figures import FIGURES
-from .scene import example_names, example_path, example_summary, load_scene
-from .solver import solve
 
 
 def _run(args) -> int:
@@ -64,7 +65,7 @@ def _show(args) -> int:
 
 
 def _verify(args) -> int:
-    from .symbolic.verify import format_table, regressions, wall_report
+    from ..symbolic.verify import format_table, regressions, wall_report
 
     rows = wall_report()
     print(format_table(rows))
@@ -121,6 +122,10 @@ def _figure(args) -> int:
 
 
 def _bench(args) -> int:
+    if args.startup:
+        from .startup import startup
+
+        return startup(args.out)
     from .bench import bench
 
     return bench(args.quick, args.out)
@@ -156,6 +161,7 @@ def build_parser() -> argparse.ArgumentParser:
     verify.set_defaults(func=_verify)
     bench = sub.add_parser("bench", help="work-precision benchmark of the default solver against the baselines")
     bench.add_argument("--quick", action="store_true", help="a reduced sweep (under a minute)")
+    bench.add_argument("--startup", action="store_true", help="what starting granulex costs, in fresh processes")
     bench.add_argument("--out", default="bench", help="output directory (default: bench/)")
     bench.set_defaults(func=_bench)
     fig = sub.add_parser("figure", help=f"draw a thesis figure by number ({', '.join(FIGURES)})")

@@ -21,9 +21,10 @@ from pathlib import Path
 import numpy as np
 from attrs import define
 
-from .errors import GranulexError, SceneError
-from .scene import Scene, scene_table, with_changes
-from .solver import solve
+from ..core.errors import GranulexError, SceneError
+from ..core.tables import with_changes
+from ..io.api import solve
+from ..io.scene import Scene, scene_table
 
 
 @define(frozen=True)
