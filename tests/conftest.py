@@ -2,7 +2,8 @@ import tomllib
 
 import pytest
 
-from granulex.scene import Scene, example_text
+from granulex.io.examples import example_text
+from granulex.io.scene import Scene
 
 
 def example_dict(name: str) -> dict:
@@ -17,7 +18,7 @@ def scene_from(d: dict) -> Scene:
 def assert_scene_error(d: dict, field: str, build=scene_from, exact: bool = False):
     """Building (or solving, with ``build``) the scene ``d`` raises one SceneError naming
     ``field`` (or a field under it, unless ``exact``)."""
-    from granulex.errors import SceneError
+    from granulex.core.errors import SceneError
 
     with pytest.raises(SceneError) as err:
         build(d)

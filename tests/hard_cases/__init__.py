@@ -21,8 +21,10 @@ from pathlib import Path
 import numpy as np
 
 import granulex
-from granulex.errors import ConvergenceError
-from granulex.scene import Scene, example_text, with_changes
+from granulex.core.errors import ConvergenceError
+from granulex.core.tables import with_changes
+from granulex.io.examples import example_text
+from granulex.io.scene import Scene
 
 CASES_FILE = Path(__file__).with_name("cases.toml")
 NU_C = 0.64
@@ -30,7 +32,7 @@ RESIDUAL_TOL = 1e-10
 NU_BAR_TOL = 1e-10
 BUDGET_TOL = 1e-8
 # The solver's last-resort hint restates the failure instead of naming a cause
-# (granulex/solver.py::_diagnose); the contract asks for a likely cause.
+# (granulex/solvers/diagnose.py::diagnose); the contract asks for a likely cause.
 GENERIC_HINTS = ("Newton stalled; continuation did not reach the scene",)
 
 
@@ -162,7 +164,7 @@ def error_violations(err: ConvergenceError) -> list[str]:
 
 
 def target_nu_bar(scene: Scene) -> float:
-    from granulex.model import problem_from_scene
+    from granulex.io.convert import problem_from_scene
 
     if scene.flow.mean_volume_fraction is not None:
         return scene.flow.mean_volume_fraction

@@ -9,7 +9,7 @@ import tomllib
 import pytest
 
 from granulex import example_names
-from granulex.cli import main
+from granulex.apps.cli import main
 from tests.conftest import example_dict
 
 
@@ -119,7 +119,7 @@ def test_solver_failure_is_one_line_and_exit_3(tmp_path, capsys):
 
 
 def test_console_script_runs(tmp_path):
-    res = subprocess.run([sys.executable, "-m", "granulex.cli", "run", "nonexistent_example"], capture_output=True,
+    res = subprocess.run([sys.executable, "-m", "granulex", "run", "nonexistent_example"], capture_output=True,
                          text=True)
     assert res.returncode == 2
     assert res.stderr.count("\n") == 1 and "bundled example" in res.stderr

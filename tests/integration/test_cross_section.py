@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 
 import granulex
-from granulex.cross_section import CrossSectionModel
-from granulex.errors import SceneError
-from granulex.model import problem_from_scene
-from granulex.solver import newton, solve_problem
+from granulex.models.cross_section import CrossSectionModel
+from granulex.core.errors import SceneError
+from granulex.io.convert import problem_from_scene
+from granulex.solvers.driver import first_guess, solve_problem
+from granulex.solvers.newton import newton
 from tests.conftest import example_dict, scene_from
 
 
@@ -18,7 +19,7 @@ def fig32_problem():
 
 def test_jacobian_is_exact(fig32_problem):
     m = CrossSectionModel(fig32_problem, 8, 12)
-    z0 = m.initial_guess()
+    z0 = first_guess(m)
     d = np.random.default_rng(1).standard_normal(z0.size) * 1e-6
     fd = (m.residual(z0 + d) - m.residual(z0 - d)) / 2  # central difference, error O(|d|³)
     assert np.max(np.abs(m.jacobian(z0) @ d - fd)) < 1e-12
@@ -59,7 +60,7 @@ def test_cross_section_converges_at_second_order(fig32_problem):
     fields = []
     for ny, nz in ((8, 16), (16, 32), (32, 64)):
         m = CrossSectionModel(fig32_problem, ny, nz)
-        z, _ = newton(m, m.initial_guess(), 1e-10, 60)
+        z, _ = newton(m, first_guess(m), 1e-10, 60)
         fields.append(m.fields(z)["u"])
     d1 = np.max(np.abs(fields[1][::2, ::2] - fields[0]))
     d2 = np.max(np.abs(fields[2][::2, ::2] - fields[1]))
@@ -68,7 +69,7 @@ def test_cross_section_converges_at_second_order(fig32_problem):
 
 def test_krylov_path_gives_the_direct_answer(fig32_problem):
     m = CrossSectionModel(fig32_problem, 16, 24)
-    z0 = m.initial_guess()
+    z0 = first_guess(m)
     z_direct, _ = newton(m, z0, 1e-10, 60)
     m.krylov_threshold = 0
     z_krylov, _ = newton(m, z0, 1e-10, 60)

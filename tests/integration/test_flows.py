@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import granulex
-from granulex import effects
-from granulex.errors import ConvergenceError
+from granulex.physics import dry_effects
+from granulex.core.errors import ConvergenceError
 from tests.conftest import example_dict, scene_from
 
 EXPECTED_EFFECTS = {
@@ -144,7 +144,7 @@ def test_absent_effects_are_never_evaluated(monkeypatch, couette_dict):
     def forbidden(self, s):
         raise AssertionError(f"{type(self).__name__} evaluated in a scene without it")
 
-    for cls in (effects.SideWalls, effects.BodyForce, effects.Curvature):
+    for cls in (dry_effects.SideWalls, dry_effects.BodyForce, dry_effects.Curvature):
         for method in ("momentum", "energy", "pressure_gradient"):
             monkeypatch.setattr(cls, method, forbidden)
     sol = granulex.solve(scene_from(couette_dict), n=32)
@@ -183,16 +183,18 @@ def test_rtol_refines_until_the_estimate_meets_it(fig32_dict):
 def test_continuation_reaches_a_scene_newton_cannot_start(fig32_dict):
     # strongly dissipative grains: Newton from the default guess stagnates; continuation
     # from weakly dissipative grains reaches the scene and records its path
-    from granulex.model import Model, problem_from_scene
-    from granulex.solver import _continuation, newton
+    from granulex.io.convert import problem_from_scene
+    from granulex.models.single_1d import SingleSpecies1D
+    from granulex.solvers.driver import make_attempt, strategy
+    from granulex.solvers.newton import newton
 
     fig32_dict["particles"]["restitution"] = 0.8
     problem = problem_from_scene(scene_from(fig32_dict))
-    model = Model(problem, 64)
+    model = SingleSpecies1D(problem, 64)
     with pytest.raises(ConvergenceError):
         newton(model, model.initial_guess(), 1e-10, 60)
     path = []
-    z, hist = _continuation(problem, Model, (64,), 1e-10, 60, path)
+    z, hist = strategy("auto").solve(make_attempt(problem, SingleSpecies1D, (64,), path=path))
     lams = [p["lambda"] for p in path]
     assert lams[0] == 0.0 and lams[-1] == 1.0 and np.all(np.diff(lams) > 0)
     assert path[0]["e_eff"] == pytest.approx(0.9) and path[-1]["e_eff"] == pytest.approx(problem.e_eff)

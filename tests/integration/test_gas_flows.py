@@ -7,11 +7,13 @@ import numpy as np
 import pytest
 
 import granulex
-from granulex import effects, registry
-from granulex.errors import ConvergenceError, SceneError, UnknownNameError
-from granulex.gas import ClosureValidityWarning, scene_with_groups
-from granulex.model import problem_from_scene
-from granulex.solver import solve_problem
+from granulex.core import registry
+from granulex.core.errors import ClosureValidityWarning, ConvergenceError, SceneError, UnknownNameError
+from granulex.gas import scene_with_groups
+from granulex.gas.effects import GasEffect
+from granulex.io.convert import problem_from_scene
+from granulex.physics.effects import registered_effects
+from granulex.solvers.driver import solve_problem
 from tests.conftest import example_dict, scene_from
 
 GAS_EFFECTS = ["gas_momentum", "drag", "viscous_dissipation", "relative_motion_production", "gas_viscous_stress"]
@@ -55,11 +57,12 @@ def dry():
                                                       ("gas_fig4_7_re10", 100.0, 10.0)])
 def test_bundled_gas_examples_realise_the_thesis_groups(name, St_prime, Re_prime):
     pb = problem_from_scene(granulex.load_scene(name))
-    assert pb.St_prime == pytest.approx(St_prime, rel=1e-4) and pb.Re_prime == pytest.approx(Re_prime, rel=1e-4)
-    assert pb.Y_prime == pytest.approx(12.0, rel=1e-5) and pb.H == pytest.approx(11.0, rel=1e-5)
+    gas = pb.part("gas")
+    assert gas.St_prime(pb.H) == pytest.approx(St_prime, rel=1e-4) and gas.Re_prime(pb.H) == pytest.approx(Re_prime, rel=1e-4)
+    assert gas.Y_prime(pb.H) == pytest.approx(12.0, rel=1e-5) and pb.H == pytest.approx(11.0, rel=1e-5)
     # St = St' Y'/H (the thesis's St, on the flow width, is "slightly" larger, §4.2.2)
-    assert pb.St == pytest.approx(St_prime * 12 / 11, rel=1e-4)
-    assert pb.eps_m == pytest.approx(0.01, rel=1e-4) and pb.R_tau == 0.0
+    assert gas.St == pytest.approx(St_prime * 12 / 11, rel=1e-4)
+    assert gas.eps_m == pytest.approx(0.01, rel=1e-4) and gas.R_tau == 0.0
     for wall in pb.walls:  # averaged bumpiness of §4.2.2 for d = 5.84, s = 0.16, σ = 5.84
         assert wall.sin_theta == pytest.approx(0.5 * (6 / 11.68 + 5 * 6 / (4 * 11.68)), rel=1e-5)
     assert pb.e_eff == 1.0 and "inelastic_dissipation" not in pb.active_effects
@@ -73,7 +76,7 @@ def test_large_stokes_number_recovers_the_dry_solution_continuously(dry):
         d = with_gas(viscosity=f"{1.8e-5 / k} Pa*s", density=f"{1.2 / k} kg/m^3", pressure="1 atm")
         sol = solve(d)
         diffs.append(max_difference(sol, dry))
-        St.append(problem_from_scene(scene_from(d)).St)
+        St.append(problem_from_scene(scene_from(d)).part("gas").St)
     assert np.all(np.diff(diffs) < 0)
     assert diffs[0] > 1e-3 and diffs[-1] < 2e-6
     # first order in 1/St (×10 in St, ÷ 8.5-9.5: ln(1/ε_m) grows slowly as ε_m ∝ k^-½)
@@ -97,12 +100,12 @@ def test_without_a_gas_no_gas_closure_is_evaluated(monkeypatch, couette_dict):
     for family, method in (("verberg_koch", "R_diss"), ("sangani_stokes", "R_diss"), ("koch_sangani_carman", "R_drag"),
                            ("koch_sangani_production", "S_star"), ("happel_brenner", "R_mu")):
         monkeypatch.setattr(registry.resolve("granulex.closures", family), method, forbidden)
-    for cls in effects.EFFECTS:
-        if issubclass(cls, effects.GasEffect):
+    for cls in registered_effects():
+        if issubclass(cls, GasEffect):
             for method in ("momentum", "energy", "extra_sources", "momentum_flux", "initial_temperature"):
                 monkeypatch.setattr(cls, method, forbidden)
     pb = problem_from_scene(scene_from(couette_dict))
-    assert not pb.has_gas and pb.drag is None and pb.viscous_dissipation is None
+    assert "gas" not in pb.parts and not any(isinstance(e, GasEffect) for e in pb.effects)
     sol = granulex.solve(scene_from(couette_dict), n=32)
     assert sol.active_effects == ["collisional_transport", "inelastic_dissipation"]
 
@@ -128,8 +131,9 @@ def _scene(key, v, continuation="auto"):
     scene = scene_with_groups(granulex.load_scene("gas_fig4_3_st100"), **{key: v})
     scene = scene.evolve(solver=attrs.evolve(scene.solver, continuation=continuation))
     pb = problem_from_scene(scene)
-    assert getattr(pb, key) == pytest.approx(v, rel=1e-12)
-    assert pb.eps_m == pytest.approx(0.01, rel=1e-5) and pb.Y_prime == pytest.approx(12.0, rel=1e-5)
+    gas = pb.part("gas")
+    assert getattr(gas, key)(pb.H) == pytest.approx(v, rel=1e-12)
+    assert gas.eps_m == pytest.approx(0.01, rel=1e-5) and gas.Y_prime(pb.H) == pytest.approx(12.0, rel=1e-5)
     return scene
 
 
@@ -175,8 +179,9 @@ def test_scene_with_groups_keeps_the_other_groups_and_rejects_bad_requests():
     base = granulex.load_scene("gas_fig4_3_st100")
     pb0 = problem_from_scene(base)
     pb = problem_from_scene(scene_with_groups(base, St_prime=20.0, Re_prime=2.0))
-    assert (pb.St_prime, pb.Re_prime) == (pytest.approx(20.0, rel=1e-12), pytest.approx(2.0, rel=1e-12))
-    assert pb.eps_m == pb0.eps_m and pb.H == pb0.H and pb.nu_bar == pb0.nu_bar
+    gas = pb.part("gas")
+    assert (gas.St_prime(pb.H), gas.Re_prime(pb.H)) == (pytest.approx(20.0, rel=1e-12), pytest.approx(2.0, rel=1e-12))
+    assert gas.eps_m == pb0.part("gas").eps_m and pb.H == pb0.H and pb.nu_bar == pb0.nu_bar
     with pytest.raises(SceneError) as err:
         scene_with_groups(base, St_prime=-5.0)
     assert err.value.field == "St_prime"
@@ -210,14 +215,14 @@ def test_temperature_falls_with_increasing_reynolds_number():
 def test_momentum_and_energy_budgets_close_with_a_pressure_gradient():
     d = with_gas(**AIR, pressure_gradient="-30 Pa/m")
     pb, out = summarise(d)
-    assert "gas_pressure_gradient" in pb.active_effects and pb.R_tau > 0
+    assert "gas_pressure_gradient" in pb.active_effects and pb.part("gas").R_tau > 0
     P = out["P"]
     solid = (-out["walls"][0]["stress_ratio"] * P[0], out["walls"][1]["stress_ratio"] * P[-1])
     on_solid = out["effects"]["gas_viscous_stress"]["gas_on_solid_shear_stress_walls"]
     gas = out["effects"]["gas_momentum"]["gas_shear_stress_walls"]
     total = [solid[i] + on_solid[i] + gas[i] for i in range(2)]
     # solid + gas: the walls' shear stresses balance the pressure-gradient force over the channel
-    force = pb.H * pb.dpg_dx
+    force = pb.H * pb.part("gas").dpg_dx(pb.H)
     assert total[1] - total[0] == pytest.approx(force, rel=1e-10, abs=1e-15)
     assert abs(force) > 0.1 * abs(solid[0])  # and the force matters
     # mean volume fraction and the fluctuation-energy budget
@@ -253,9 +258,9 @@ def test_a_scene_in_cgs_and_in_si_gives_identical_dimensionless_answers():
     cgs["gas"] = {"viscosity": "1.8134058821488238e-4 P", "pressure": "1013250 Ba", "temperature": "293.15 K",
                   "molar_mass": "28.9644 g/mol", "pressure_gradient": "-0.05 dyn/cm^3"}
     a, b = problem_from_scene(scene_from(si)), problem_from_scene(scene_from(cgs))
-    for key, value in a.gas_groups().items():
-        assert b.gas_groups()[key] == pytest.approx(value, rel=1e-12), key
-    assert a.R_tau != 0.0 and a.active_effects == b.active_effects
+    for key, value in a.part("gas").groups(a.H).items():
+        assert b.part("gas").groups(b.H)[key] == pytest.approx(value, rel=1e-12), key
+    assert a.part("gas").R_tau != 0.0 and a.active_effects == b.active_effects
     sa, sb = solve(si, n=32), solve(cgs, n=32)
     assert max_difference(sa, sb) < 1e-10
 
@@ -287,7 +292,7 @@ def test_gas_closures_are_resolved_within_their_family():
     with pytest.raises(UnknownNameError, match="closures.drag"):
         scene_from(d)
     d["closures"] = {"viscous_dissipation": "sangani_stokes"}
-    assert problem_from_scene(scene_from(d)).viscous_dissipation.name == "sangani_stokes"
+    assert problem_from_scene(scene_from(d)).part("gas").viscous_dissipation.name == "sangani_stokes"
 
 
 def test_incompatible_effect_choices_are_rejected():
@@ -320,7 +325,7 @@ def test_volume_fractions_outside_the_correlations_are_reported():
         assert name in text
     assert "koch_sangani_carman" not in text  # (4.11) covers ν ≥ 0.4
     # a user drag correlation with a narrower range is named too, before and after the solve
-    from granulex.closures.gas import Drag
+    from granulex.gas.families import Drag
 
     class NarrowDrag(Drag):
         name = "test_narrow_drag"
@@ -341,7 +346,7 @@ def test_volume_fractions_outside_the_correlations_are_reported():
 def _core_against_simple_shear(pb, n):
     """(T^½/(Γσ) at the centre line over simple shear's (7.4) at the centre's ν, shear rate Γ
     and gas, the walls' net supply of fluctuation energy over the bulk production)."""
-    from granulex.simple_shear import fluctuation_velocity
+    from granulex.gas.simple_shear import fluctuation_velocity
 
     model, z, _, _ = solve_problem(pb, n)
     with warnings.catch_warnings():
@@ -349,9 +354,10 @@ def _core_against_simple_shear(pb, n):
         out = model.summarise(z)
     j, x = n // 2, model.x
     shear = (out["u"][j + 1] - out["u"][j - 1]) / (x[j + 1] - x[j - 1])  # Γ in U/σ
-    simple = fluctuation_velocity(out["nu"][j], shear / (18.0 * pb.mu_g), density_ratio=pb.rho_g, e_eff=pb.e_eff,
-                                  eps_m=pb.eps_m, radial_distribution=pb.radial_distribution, transport=pb.transport,
-                                  viscous_dissipation=pb.viscous_dissipation)
+    gas = pb.part("gas")
+    simple = fluctuation_velocity(out["nu"][j], shear / (18.0 * gas.mu_g(pb.H)), density_ratio=gas.rho_g,
+                                  e_eff=pb.e_eff, eps_m=gas.eps_m, radial_distribution=pb.radial_distribution,
+                                  transport=pb.transport, viscous_dissipation=gas.viscous_dissipation)
     b = out["budget"]
     supply = sum(v for k, v in b.items() if k.startswith("wall_flux:"))
     production = sum(v for k, v in b.items() if not k.startswith("wall_flux:") and v > 0)
@@ -385,7 +391,7 @@ def test_a_wide_channel_approaches_simple_shear_in_its_core():
 
 def test_gas_sweep_figures_are_registered_and_draw_their_cases(tmp_path):
     """`granulex figure 4.3 | 4.7 | 4.10 | 4.11`: one mechanism over the bundled gas examples."""
-    from granulex.figures import FIGURES, GAS_FIGURES, gas_figure
+    from granulex.apps.figures import FIGURES, GAS_FIGURES, gas_figure
 
     assert set(GAS_FIGURES) <= set(FIGURES)
     out = gas_figure(tmp_path / "f.png", "4.10", points=32)
@@ -397,7 +403,8 @@ def test_gas_sweep_figures_are_registered_and_draw_their_cases(tmp_path):
 def test_a_gas_scene_newton_cannot_start_is_continued_from_the_nearest_solvable_stokes_number():
     """St' = 3 in the Fig. 4.5 channel: Newton, pseudo-transient and the dry-parameter
     continuation fail from the default guess; the solver then starts at the nearest larger
-    St'·1.5^k that Newton solves and lowers St' to the scene's (solver._nearby_stokes_start)."""
+    St'·1.5^k that Newton solves and lowers St' to the scene's (the rescue of the "stokes"
+    strategy, granulex.gas.continuation)."""
     scene = scene_with_groups(granulex.load_scene("gas_fig4_5"), St_prime=3.0)
     sol = solve(scene)
     path = [p["St_prime"] for p in sol.continuation_path if "St_prime" in p]

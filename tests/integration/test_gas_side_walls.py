@@ -7,11 +7,15 @@ import numpy as np
 import pytest
 
 import granulex
-from granulex import effects
-from granulex.cross_section import CrossSectionModel
-from granulex.gas import ClosureValidityWarning
-from granulex.model import problem_from_scene
-from granulex.solver import newton, solve_problem
+from granulex.models.cross_section import CrossSectionModel
+from granulex.core.errors import ClosureValidityWarning
+from granulex.gas import cross_section as gas_2d
+from granulex.gas import effects as gas_effects
+from granulex.io.convert import problem_from_scene
+from granulex.physics.dry_effects import SideWalls
+from granulex.physics.effects import registered_effects
+from granulex.solvers.driver import first_guess, solve_problem
+from granulex.solvers.newton import newton
 from tests.conftest import example_dict, scene_from
 
 GAS_EFFECTS = ["gas_momentum", "drag", "viscous_dissipation", "relative_motion_production", "gas_viscous_stress"]
@@ -59,8 +63,9 @@ def fig4_12():
 def test_bundled_side_wall_examples_realise_the_captions(name, St_prime, R_tau, e):
     pb = problem(example_dict(name))
     assert pb.H == pytest.approx(11.0, rel=1e-5) and pb.W == pytest.approx(11.0, rel=1e-5)
-    assert pb.St_prime == pytest.approx(St_prime, rel=1e-4) and pb.Re_prime == pytest.approx(0.1, rel=1e-4)
-    assert pb.eps_m == pytest.approx(0.01, rel=1e-4) and pb.R_tau == pytest.approx(R_tau, rel=1e-4, abs=0)
+    gas = pb.part("gas")
+    assert gas.St_prime(pb.H) == pytest.approx(St_prime, rel=1e-4) and gas.Re_prime(pb.H) == pytest.approx(0.1, rel=1e-4)
+    assert gas.eps_m == pytest.approx(0.01, rel=1e-4) and gas.R_tau == pytest.approx(R_tau, rel=1e-4, abs=0)
     assert pb.nu_bar == 0.3 and pb.e == e and pb.wall_speeds == pytest.approx((-0.5, 0.5), rel=1e-5)
     for wall in pb.side_walls:
         assert (wall.restitution, wall.friction, wall.tangential_restitution) == (1.0, 0.1, 0.4)
@@ -139,11 +144,12 @@ def test_excluding_every_gas_effect_takes_the_dry_code_path(monkeypatch):
     def forbidden(*args, **kwargs):
         raise AssertionError("a gas effect was evaluated with every gas effect excluded")
 
-    for cls in effects.EFFECTS:
-        if issubclass(cls, effects.GasEffect):
+    for cls in registered_effects():
+        if issubclass(cls, gas_effects.GasEffect):
             for method in ("momentum", "energy", "extra_sources", "momentum_flux", "equation", "report"):
                 monkeypatch.setattr(cls, method, forbidden)
-    monkeypatch.setattr(effects, "_side_wall_gas_gradient", forbidden)
+    monkeypatch.setattr(gas_effects, "_side_wall_gas_gradient", forbidden)
+    monkeypatch.setattr(gas_2d, "assembly", forbidden)
     assert pb.active_effects == dry_pb.active_effects
     (ma, za), (mb, zb) = (solve_problem(p, 64)[:2] for p in (pb, dry_pb))
     assert ma.nf == mb.nf and np.max(np.abs(za - zb)) < 1e-10
@@ -163,13 +169,13 @@ def test_budgets_close_in_the_integral_form(fig4_13):
     assert budget["side_wall_gas_stress_production"] > 0
     # solid + gas momentum: the bumpy walls' shear stresses (collisional, gas-on-solid, gas) and
     # the side walls' (grains' friction (3.27) and the gas gradient model (4.47)) balance H dP_g/dx
-    on_solid = effects._gas_on_solid_at_walls(s)
-    gas = effects.gas_wall_stress(s)
+    on_solid = gas_effects._gas_on_solid_at_walls(s)
+    gas = gas_effects.gas_wall_stress(s)
     total = [np.real(s.tau_wall[i] + on_solid[i] + gas[i]) for i in range(2)]
-    side = sum(effects.SideWalls()._tractions(s)) / pb.W + effects._gas(s).side.force
-    force = pb.H * pb.dpg_dx
+    side = sum(SideWalls().tractions(s)) / pb.W + gas_effects._gas(s).side.force
+    force = pb.H * pb.part("gas").dpg_dx(pb.H)
     assert total[1] - total[0] + np.sum(m.volume * np.real(side)) == pytest.approx(force, rel=1e-10)
-    assert abs(np.sum(m.volume * np.real(effects._gas(s).side.force))) > 0.01 * abs(force)  # and the walls matter
+    assert abs(np.sum(m.volume * np.real(gas_effects._gas(s).side.force))) > 0.01 * abs(force)  # and the walls matter
 
 
 def test_budgets_close_in_the_cross_section(fig4_13):
@@ -181,15 +187,16 @@ def test_budgets_close_in_the_cross_section(fig4_13):
     # Σ of the boundary fluxes (grains' tractions, gas-on-solid and gas reactions) = H W dP_g/dx
     tb, tt, tr, tf = s.tau_boundary
     solid = np.sum(-tb * m.Lz) + np.sum(tt * m.Lz) + np.sum(-tr * m.Ly) + np.sum(tf * m.Ly)
-    total = solid + np.sum(s.gas_boundary_flux) + np.sum(s.gas_on_solid_boundary_flux)
-    assert np.real(total) == pytest.approx(pb.H * pb.W * pb.dpg_dx, rel=1e-9)
+    gas = gas_2d.assembly(s)
+    total = solid + np.sum(gas.boundary_flux) + np.sum(gas.on_solid_boundary_flux)
+    assert np.real(total) == pytest.approx(pb.H * pb.W * pb.part("gas").dpg_dx(pb.H), rel=1e-9)
 
 
 def test_cross_section_jacobian_with_gas_is_exact():
     pb = problem(example_dict("gas_fig4_13"))
     m = CrossSectionModel(pb, 8, 10)
     assert m.field_names == ("u", "lnT", "u_g")
-    z0 = m.initial_guess()
+    z0 = first_guess(m)
     d = np.random.default_rng(2).standard_normal(z0.size) * 1e-6
     fd = (m.residual(z0 + d) - m.residual(z0 - d)) / 2
     assert np.max(np.abs(m.jacobian(z0) @ d - fd)) < 1e-12

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import granulex
-from granulex.model import problem_from_scene
+from granulex.io.convert import problem_from_scene
 from tests.hard_cases import CASES_FILE, GENERIC_HINTS, check_scene, error_violations, load_cases, solution_violations
 
 CASES = load_cases()
@@ -51,18 +51,24 @@ def test_every_case_is_a_valid_scene():
         assert problem_from_scene(scene).H > 0
 
 
+def bumps(wall):
+    """The bumps of a bounding wall (a binary mixture's: its reference constituent's)."""
+    wall = getattr(wall, "reference_wall", wall)
+    return getattr(wall, "bumps", wall)
+
+
 def test_the_table_spans_the_required_ranges():
     scenes = {name: c.scene() for name, c in CASES.items()}
     problems = {name: problem_from_scene(s) for name, s in scenes.items()}
     nu_bar = [p.nu_bar for p in problems.values()]
     assert min(nu_bar) <= 0.02 and max(nu_bar) >= 0.60
-    e = [s.particles.restitution for s in scenes.values()]
+    e = [s.reference_phase.restitution for s in scenes.values()]
     assert min(e) <= 0.5 and max(e) == 1.0
     # e = 1 with dissipative walls
-    assert any(s.particles.restitution == 1.0 and s.particles.friction == 0.0
-               and any(getattr(w, "bumps", w).restitution < 1 for w in s.bounding_walls) for s in scenes.values())
-    assert any(getattr(w, "bumps", w).restitution >= 0.999 for s in scenes.values() for w in s.bounding_walls)
-    sin_theta = [getattr(w, "bumps", w).sin_theta for s in scenes.values() for w in s.bounding_walls]
+    assert any(s.particles is not None and s.particles.restitution == 1.0 and s.particles.friction == 0.0
+               and any(bumps(w).restitution < 1 for w in s.bounding_walls) for s in scenes.values())
+    assert any(bumps(w).restitution >= 0.999 for s in scenes.values() for w in s.bounding_walls)
+    sin_theta = [bumps(w).sin_theta for s in scenes.values() for w in s.bounding_walls]
     assert max(sin_theta) >= 0.999 and min(sin_theta) <= 0.05
     speeds = [p.wall_speeds for p in problems.values()]
     assert any(a * b < 0 for a, b in speeds), "counter-moving walls"
@@ -73,17 +79,18 @@ def test_the_table_spans_the_required_ranges():
     assert min(H) <= 3.0 + 1e-9 and max(H) >= 200.0 - 1e-9
     annuli = [p for p in problems.values() if p.metric == "cylindrical"]
     assert max(p.H / p.R_bar for p in annuli) >= 1 / 3 - 1e-9
-    assert max(getattr(w, "equivalent", w).friction for s in scenes.values() for w in s.side_walls) >= 0.5
+    assert max(getattr(w, "reference_wall", w).friction for s in scenes.values() for w in s.side_walls) >= 0.5
     assert any(not s.side_walls for s in scenes.values()) and any(s.side_walls for s in scenes.values())
     # binary mixtures (§3.2): a size ratio of 2, a trace species, both theories, the Couette cell
-    mixtures = {n: s.mixture for n, s in scenes.items() if s.mixture is not None}
+    mixtures = {n: p.part("mixture") for n, p in problems.items() if "mixture" in p.parts}
     assert max(m.theory.size_ratio for m in mixtures.values()) >= 2.0
     assert min(min(m.number_fraction_A, 1 - m.number_fraction_A) for m in mixtures.values()) <= 0.01
     assert {m.theory.name for m in mixtures.values()} == {"jenkins_mancini", "arnarson_jenkins"}
     assert any(problems[n].metric == "cylindrical" for n in mixtures)
     # gas (Chapter 4): St' down to 1, Re' up to 50, ν̄ from 0.05 to 0.5
-    gas = [p for p in problems.values() if p.has_gas]
-    assert min(p.St_prime for p in gas) <= 1.0 + 1e-4 and max(p.Re_prime for p in gas) >= 50.0 * (1 - 1e-4)
+    gas = [p for p in problems.values() if "gas" in p.parts]
+    assert min(p.part("gas").St_prime(p.H) for p in gas) <= 1.0 + 1e-4
+    assert max(p.part("gas").Re_prime(p.H) for p in gas) >= 50.0 * (1 - 1e-4)
     assert min(p.nu_bar for p in gas) <= 0.05 and max(p.nu_bar for p in gas) >= 0.5
 
 

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 import granulex
-from granulex.errors import SceneError
-from granulex.model import problem_from_scene
+from granulex.core.errors import SceneError
+from granulex.io.convert import problem_from_scene
 from tests.conftest import assert_scene_error, example_dict, scene_from
 
 NEWTON = 1e-8  # same discrete equations on the same nodes: agreement to the solver tolerance
@@ -84,7 +84,7 @@ def side_walls():
 def test_single_species_planes_reproduce_the_full_cell(cell, request):
     d, scene, full = request.getfixturevalue(cell)
     U = problem_from_scene(scene).scales["U_m_per_s"]
-    sub_d = planes_dict(d, full, J, K, scene.particles.diameter, U)
+    sub_d = planes_dict(d, full, J, K, scene.reference_phase.diameter, U)
     sub = granulex.solve(scene_from(sub_d))
     assert sub.H_over_sigma == pytest.approx((full.x_over_H[K] - full.x_over_H[J]) * full.H_over_sigma, rel=1e-14)
     assert_reproduces(sub, full, slice(J, K + 1))
@@ -102,7 +102,7 @@ def test_one_plane_and_one_wall(couette):
     """A plane at node J and the full cell's top wall: the flow-width rule counts the plane as
     a bump of diameter −σ (it sits at the sphere centres), so H = H_full − x_J."""
     d, scene, full = couette
-    sigma = scene.particles.diameter
+    sigma = scene.reference_phase.diameter
     x = full.x_over_H * full.H_over_sigma
     sub_d = copy.deepcopy(d)
     d0 = float(granulex.ureg.Quantity(d["walls"]["bottom"]["bump_diameter"]).to("m").magnitude)
@@ -141,9 +141,9 @@ def fig3_9():
 
 
 def mixture_planes_dict(d, scene, full, j, k):
-    th = scene.mixture.theory
+    th = problem_from_scene(scene).part("mixture").theory
     U = problem_from_scene(scene).scales["U_m_per_s"]
-    sub = planes_dict(d, full, j, k, scene.particles.diameter, U)
+    sub = planes_dict(d, full, j, k, scene.reference_phase.diameter, U)
     x = full.x_over_H[j:k + 1]
     n = {i: np.trapezoid(full.profiles[f"nu_{i}"][j:k + 1] / th.v[i], x) for i in "AB"}
     sub["species"]["A"]["number_fraction"] = float(n["A"] / (n["A"] + n["B"]))
@@ -292,7 +292,7 @@ def test_fig3_11_interior_solves_with_both_theories(theory):
     d["closures"]["mixture_theory"] = theory
     scene = scene_from(d)
     sol = granulex.solve(scene)
-    th = scene.mixture.theory
+    th = problem_from_scene(scene).part("mixture").theory
     y = sol.x_over_H
     assert np.trapezoid(sol.nu, y) == pytest.approx(0.28, rel=1e-10)
     assert np.trapezoid(sol.profiles["nu_A"], y) == pytest.approx(0.11, rel=1e-5)  # n_A/n printed to 6 digits

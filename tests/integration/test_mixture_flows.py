@@ -1,4 +1,4 @@
-"""Fully developed flows of binary mixtures (thesis §3.2; granulex.mixture_model)."""
+"""Fully developed flows of binary mixtures (thesis §3.2; granulex.mixture)."""
 
 import re
 
@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 import granulex
+from granulex.io.convert import problem_from_scene
 from granulex.closures.mixture import no_segregation_mass_ratio
-from granulex.errors import ConvergenceError, SceneError
+from granulex.core.errors import ConvergenceError, SceneError
 from tests.conftest import assert_scene_error, example_dict, scene_from
 
 THEORIES = ("jenkins_mancini", "arnarson_jenkins")
@@ -69,8 +70,8 @@ def test_each_species_mean_number_density_is_exact(theory):
     d["closures"]["mixture_theory"] = theory
     scene = scene_from(d)
     sol = granulex.solve(scene)
-    th = scene.mixture.theory
-    X, nu_bar = scene.mixture.number_fraction_A, sol.nu_bar_target
+    th = problem_from_scene(scene).part("mixture").theory
+    X, nu_bar = scene.part("mixture").number_fraction_A, sol.nu_bar_target
     n_bar = nu_bar / (th.v["A"] * X + th.v["B"] * (1 - X))
     y = sol.x_over_H
     for i, target in (("A", X * n_bar), ("B", (1 - X) * n_bar)):
@@ -211,5 +212,5 @@ def test_per_species_wall_properties():
     scene = scene_from(d)
     top = scene.walls["top"]
     assert [w.bumps.restitution for w in top.species] == [0.7, 0.9]
-    assert top.equivalent.bumps.restitution == pytest.approx(0.8)  # number-fraction mean (n̄_A/n̄ = 0.5)
+    assert top.reference_wall.bumps.restitution == pytest.approx(0.8)  # number-fraction mean (n̄_A/n̄ = 0.5)
     assert granulex.solve(scene).residual <= 1e-10

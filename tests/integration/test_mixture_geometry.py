@@ -1,5 +1,5 @@
 """Binary mixtures with flat side walls and in the axisymmetric Couette cell (thesis §3.2.3, Fig. 3.12;
-granulex.mixture_model with the side_walls and curvature effects)."""
+granulex.mixture with the side_walls and curvature effects)."""
 
 import copy
 
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import granulex
-from granulex.model import problem_from_scene
+from granulex.io.convert import problem_from_scene
 from tests.conftest import assert_scene_error, example_dict, scene_from
 
 THEORIES = ("jenkins_mancini", "arnarson_jenkins")
@@ -90,8 +90,8 @@ def test_identical_species_with_side_walls_reproduce_the_single_species_model(th
 def test_each_species_mean_number_density_is_exact_in_the_couette_cell(theory):
     scene = scene_from(fig3_12(theory))
     sol = granulex.solve(scene)
-    th = scene.mixture.theory
-    X = scene.mixture.number_fraction_A
+    th = problem_from_scene(scene).part("mixture").theory
+    X = scene.part("mixture").number_fraction_A
     n_bar = sol.nu_bar_target / (th.v["A"] * X + th.v["B"] * (1 - X))
     r = sol.r_over_sigma
     H, R_bar = r[-1] - r[0], 0.5 * (r[0] + r[-1])
@@ -115,7 +115,7 @@ def test_energy_budget_closes_with_the_side_wall_terms(theory):
     # the side-wall flux is the per-species sum (3.53)-(3.54) with each species' own side-wall
     # impact properties (exact theory), or the equivalent constituent's wall (simplified)
     pb = problem_from_scene(scene)
-    th = scene.mixture.theory
+    th = problem_from_scene(scene).part("mixture").theory
     nuA, nuB, u, T = sol.profiles["nu_A"], sol.profiles["nu_B"], sol.u_over_U, sol.sqrtT_over_U**2
     r = sol.r_over_sigma
 
@@ -126,7 +126,7 @@ def test_energy_budget_closes_with_the_side_wall_terms(theory):
                     for wall in pb.side_walls for k, (i, P) in enumerate(zip("AB", P_i)))
         else:
             P = sol.pressure
-            q = sum(P * np.sqrt(T) * wall.equivalent.energy_flux(-u, np.sqrt(T)) for wall in pb.side_walls)
+            q = sum(P * np.sqrt(T) * wall.reference_wall.energy_flux(-u, np.sqrt(T)) for wall in pb.side_walls)
         return np.trapezoid(r * q / pb.W, r) / pb.R_bar  # per unit area of the mean cylinder, as the budget
 
     exact = theory == "jenkins_mancini"
@@ -143,7 +143,7 @@ def test_radial_pressure_gradient_is_the_centripetal_load():
     for points in (32, 64):
         scene = scene_from(fig3_12(points=points))
         sol = granulex.solve(scene)
-        rho = sum(sol.profiles[f"nu_{i}"] * scene.mixture.phases[i].density for i in "AB") / scene.particles.density
+        rho = sum(sol.profiles[f"nu_{i}"] * scene.part("mixture").phases[i].density for i in "AB") / scene.reference_phase.density
         r, P, u = sol.r_over_sigma, sol.pressure, sol.u_over_U
         load = rho * u**2 / r
         assert np.all(np.diff(P) > 0)
@@ -166,7 +166,7 @@ def test_centripetal_load_drives_the_heavier_species_outward(theory):
     because the direct effect dominates the change, which the first check does not prove."""
     d = fig3_12(theory)
     scene = scene_from(d)
-    th = scene.mixture.theory
+    th = problem_from_scene(scene).part("mixture").theory
     assert th.delta_m < 0 and th.delta_r == 0
     sol = granulex.solve(scene)
     avg = lambda a: 0.5 * (a[1:] + a[:-1])  # noqa: E731
@@ -217,11 +217,11 @@ def test_fig3_12_both_theories_agree_qualitatively():
 
 
 def test_fig3_12_runs_from_the_cli_with_both_theories(tmp_path):
-    from granulex.cli import main
+    from granulex.apps.cli import main
 
     assert main(["run", "binary_fig3_12", "--out", str(tmp_path / "exact")]) == 0
     assert example_dict("binary_fig3_12")["closures"]["mixture_theory"] == "jenkins_mancini"
-    toml = (granulex.scene.example_text("binary_fig3_12")
+    toml = (granulex.io.examples.example_text("binary_fig3_12")
             .replace('mixture_theory = "jenkins_mancini"', 'mixture_theory = "arnarson_jenkins"'))
     path = tmp_path / "simplified.toml"
     path.write_text(toml)
@@ -249,14 +249,14 @@ def test_per_species_side_walls():
     front, rear = scene.side_walls
     assert [w.restitution for w in front.species] == [0.96, 0.995]
     assert [w.friction for w in rear.species] == [0.175, 0.15]
-    assert front.equivalent.restitution == pytest.approx(0.5 * (0.96 + 0.995))  # n̄_A/n̄ = 0.5
+    assert front.reference_wall.restitution == pytest.approx(0.5 * (0.96 + 0.995))  # n̄_A/n̄ = 0.5
     inner = scene.walls["inner"]
     assert [w.friction_part.tangential_restitution for w in inner.species] == [0.2, 0.68]  # bumpy, frictional
 
 
 def test_every_mixture_figure_draws_both_theories_from_its_example(tmp_path):
     """`granulex figure 3.8` … `3.12`: one mechanism, the figure's bundled example, both theories."""
-    from granulex.figures import FIGURES, MIXTURE_FIGURES, figure, mixture_figure
+    from granulex.apps.figures import FIGURES, MIXTURE_FIGURES, figure, mixture_figure
 
     assert set(MIXTURE_FIGURES) <= set(FIGURES)
     for number in MIXTURE_FIGURES:

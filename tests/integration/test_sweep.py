@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import granulex
-from granulex.cli import main
-from granulex.errors import SceneError
+from granulex.apps.cli import main
+from granulex.core.errors import SceneError
 from tests.conftest import example_dict
 
 
@@ -87,7 +87,7 @@ def test_cli_sweep_writes_every_case_and_signals_a_failure(tmp_path, capsys):
 
 
 def test_with_changes_sets_and_deletes_dotted_keys_without_touching_the_original():
-    from granulex.scene import with_changes
+    from granulex.core.tables import with_changes
 
     d = example_dict("symmetric_couette")
     out = with_changes(d, {"walls.top.velocity": "2 m/s", "effects.exclude": ["body_force"]},

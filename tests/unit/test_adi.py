@@ -14,8 +14,8 @@ import pytest
 import granulex
 from granulex.baselines import tridiagonal_solve
 from granulex.baselines.adi import ADIScheme, solve_adi
-from granulex.errors import ConvergenceError
-from granulex.model import problem_from_scene
+from granulex.core.errors import ConvergenceError
+from granulex.io.convert import problem_from_scene
 
 SCENE = "cross_section_fig3_2"
 FIELDS = (("u", "u_over_U"), ("w", "sqrtT_over_U"), ("nu", "nu"))

@@ -11,8 +11,8 @@ import pytest
 
 import granulex
 from granulex.baselines import FirstOrderSystem, solve_bvp_baseline, solve_picard, thomas, tridiagonal_solve
-from granulex.errors import ConvergenceError
-from granulex.model import problem_from_scene
+from granulex.core.errors import ConvergenceError
+from granulex.io.convert import problem_from_scene
 
 PLANAR = ["rectilinear_fig3_2", "symmetric_couette"]
 FIELDS = (("u", "u_over_U"), ("w", "sqrtT_over_U"), ("nu", "nu"))

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from granulex import bench
+from granulex.apps import bench
 
 
 def _rows(method, ns, errors, times, scene="s"):

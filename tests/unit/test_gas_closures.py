@@ -6,12 +6,13 @@ import numpy as np
 import pytest
 
 import granulex
-from granulex import registry
+from granulex.core import registry
 from granulex.closures import gas as cg
+from granulex.gas import families as gf
 from granulex.closures.radial_distribution import CarnahanStarlingTorquato
-from granulex.errors import SceneError
+from granulex.core.errors import SceneError
 from granulex.gas import GasPhase, gap_warnings
-from granulex.units import ureg
+from granulex.core.units import ureg
 
 RD = CarnahanStarlingTorquato()
 EPS_M = 0.01
@@ -183,23 +184,23 @@ def test_rates_and_drag_coefficient_have_the_right_dimensions():
     nu = 0.3
     G = float(RD.G(nu))
     R_drag = float(cg.KochSanganiCarman().R_drag(nu))
-    beta = cg.drag_coefficient(mu, nu, sigma, R_drag)
+    beta = gf.drag_coefficient(mu, nu, sigma, R_drag)
     assert beta.check("[mass] / [length] ** 3 / [time]")
     assert (beta * slip).check("[force] / [length] ** 3")
     assert beta.to("kg/m^3/s").magnitude == pytest.approx(18 * 1.8e-5 * 0.3 * 0.49 * R_drag / 1e-6)
     R_diss = float(cg.VerbergKoch().R_diss(nu, G, EPS_M, 1.0))
-    g_vis = cg.viscous_dissipation_rate(mu, T, nu, sigma, R_diss)
+    g_vis = gf.viscous_dissipation_rate(mu, T, nu, sigma, R_diss)
     assert g_vis.check("[power] / [length] ** 3")
     assert g_vis.to("W/m^3").magnitude == pytest.approx(54 * 1.8e-5 * 0.01 * 0.3 * R_diss / 1e-6)
     s_star = float(cg.KochSanganiProduction().S_star(nu, G, R_drag))
-    g_rel = cg.relative_motion_production_rate(mu, nu, rho_s, sigma, T, s_star, slip**2)
+    g_rel = gf.relative_motion_production_rate(mu, nu, rho_s, sigma, T, s_star, slip**2)
     assert g_rel.check("[power] / [length] ** 3")
     assert g_rel.to("W/m^3").magnitude == pytest.approx(
         162 * 1.8e-5**2 * 0.3 * 0.49 * s_star * 0.01 / (2500 * 1e-9 * 0.1))
-    Re = cg.reynolds_number(ureg.Quantity(1.2, "kg/m^3"), sigma, T, mu)
+    Re = gf.reynolds_number(ureg.Quantity(1.2, "kg/m^3"), sigma, T, mu)
     assert Re.check("[]") and Re.to("").magnitude == pytest.approx(1.2 * 1e-3 * 0.1 / 1.8e-5)
     grad = ureg.Quantity(np.array([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 0.0, 0.0]]), "1/s")
-    stress = cg.mixture_stress(1.0, mu, grad)
+    stress = gf.mixture_stress(1.0, mu, grad)
     assert stress.check("[pressure]") and stress[0, 1].to("Pa").magnitude == pytest.approx(3.6e-5)
 
 
@@ -214,8 +215,8 @@ def test_stress_split_and_suspension_viscosity():
     assert np.allclose(Tgs / 0.3, Tg / 0.7) and np.allclose(Tgs, Tgs.T)
     # traceless for any gradient (deviatoric form of 4.16)
     rng = np.random.default_rng(1)
-    assert abs(np.trace(cg.mixture_stress(1.3, 2.0, rng.normal(size=(3, 3))))) < 1e-12
-    a, b = cg.shear_stresses(0.3, hb.R_mu(0.3), 1.8e-5, 2.0)
+    assert abs(np.trace(gf.mixture_stress(1.3, 2.0, rng.normal(size=(3, 3))))) < 1e-12
+    a, b = gf.shear_stresses(0.3, hb.R_mu(0.3), 1.8e-5, 2.0)
     assert (a, b) == pytest.approx((Tgs[0, 1], Tg[0, 1]))
 
 
@@ -252,7 +253,7 @@ def test_complex_step_drag_production_viscosity(x):
 
 
 # --------------------------------------------------------------------------- plug-ins
-class WenYuLike(cg.Drag):
+class WenYuLike(gf.Drag):
     """A user drag law, R_drag = (1 − ν)^(−3.65) (Wen–Yu's voidage exponent at Re → 0)."""
 
     name: ClassVar[str] = "test_wen_yu_like"
@@ -265,14 +266,14 @@ class WenYuLike(cg.Drag):
 
 def test_user_defined_drag_subclass():
     granulex.register("granulex.closures", "test_wen_yu_like")(WenYuLike)
-    cls = registry.resolve("granulex.closures", "test_wen_yu_like", base=cg.Drag)
+    cls = registry.resolve("granulex.closures", "test_wen_yu_like", base=gf.Drag)
     drag = cls()
     assert drag.family == "drag" and drag.R_drag(0.0) == 1.0
     assert drag.beta(1.8e-5, 0.1, 1e-3) == pytest.approx(18 * 1.8e-5 * 0.1 * 0.81 * 0.9**-3.65 / 1e-6)
     assert drag.check_validity(nu=np.array([0.1, 0.3]))  # outside its declared range
     _check_complex_step(drag.R_drag, 0.1)
     with pytest.raises(TypeError):  # the family method is abstract
-        type("Incomplete", (cg.Drag,), {})()
+        type("Incomplete", (gf.Drag,), {})()
 
 
 @pytest.mark.parametrize("cls, family", [

@@ -75,7 +75,8 @@ def test_a_scene_with_sphere_walls_solves_without_sympy():
     code = (
         "import sys, tomllib\n"
         "import granulex\n"
-        "from granulex.scene import Scene, example_text\n"
+        "from granulex.io.examples import example_text\n"
+        "from granulex.io.scene import Scene\n"
         "from granulex.geometries.walls import RandomSphereWall\n"
         "d = tomllib.loads(example_text('symmetric_couette'))\n"
         "for wall in d['walls'].values():\n"

@@ -19,7 +19,7 @@ from granulex.closures.mixture import (
 from granulex.closures.radial_distribution import CarnahanStarling
 from granulex.closures.restitution import JenkinsZhang
 from granulex.closures.transport import JenkinsRichman
-from granulex.errors import SceneError
+from granulex.core.errors import SceneError
 from granulex.symbolic import mixture as sym
 
 NU = np.array([0.02, 0.1, 0.25, 0.4, 0.55])

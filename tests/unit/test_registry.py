@@ -1,38 +1,22 @@
-"""Plug-ins resolve by name; the framework imports no concrete closure or geometry."""
+"""Plug-ins resolve by name; the framework loads no concrete closure or geometry until asked
+(the import contract itself is tests/test_architecture.py)."""
 
-import ast
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import granulex
-from granulex import RadialDistribution, register, registry
-from granulex.errors import UnknownNameError
+from granulex import RadialDistribution, register
+from granulex.core import registry
+from granulex.core.errors import UnknownNameError
 
-CORE = Path(granulex.__file__).parent
-
-
-def test_core_source_never_imports_plugins_by_module_path():
-    offenders = []
-    for path in CORE.rglob("*.py"):
-        for node in ast.walk(ast.parse(path.read_text())):
-            names = []
-            if isinstance(node, ast.Import):
-                names = [a.name for a in node.names]
-            elif isinstance(node, ast.ImportFrom):
-                names = [("." * node.level) + (node.module or "")]
-            for name in names:
-                if any(part in ("closures", "geometries") for part in name.replace(".", " ").split()):
-                    offenders.append(f"{path.relative_to(CORE)}: {name}")
-    assert offenders == []
 
 
 def test_importing_and_using_the_framework_loads_plugins_only_on_demand():
     code = (
-        "import sys, granulex, granulex.cli, granulex.solver, granulex.scene\n"
+        "import sys, granulex, granulex.apps.cli, granulex.solvers.driver, granulex.io.scene\n"
         "assert not [m for m in sys.modules if m.startswith(('granulex.closures', 'granulex.geometries'))]\n"
         "granulex.solve(granulex.load_scene('symmetric_couette'), n=16)\n"
         "assert 'granulex.closures.radial_distribution' in sys.modules\n"

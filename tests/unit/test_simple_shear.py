@@ -5,11 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from granulex import simple_shear as ss
+from granulex.gas import simple_shear as ss
 from granulex.closures import gas as cg
+from granulex.gas import families as gf
 from granulex.closures.radial_distribution import CarnahanStarlingTorquato
 from granulex.closures.transport import J
-from granulex.errors import SceneError
+from granulex.core.errors import SceneError
 from granulex.gas import GasPhase
 
 SQRT_PI = math.sqrt(math.pi)
@@ -34,7 +35,7 @@ def test_the_root_balances_production_and_dissipation_with_units():
     Re_T = air.density * sigma * math.sqrt(T) / air.viscosity
     R = float(cg.VerbergKoch().R_diss(NU, G, eps, Re_T))
     production = 8.0 / (5.0 * SQRT_PI) * rho_s * sigma * math.sqrt(T) * NU * GJ * shear**2
-    sinks = (cg.viscous_dissipation_rate(air.viscosity, T, NU, sigma, R)
+    sinks = (gf.viscous_dissipation_rate(air.viscosity, T, NU, sigma, R)
              + 24.0 / SQRT_PI * (1.0 - e) * rho_s * NU * G * T**1.5 / sigma)
     assert production == pytest.approx(sinks, rel=1e-10)
     assert out.St == pytest.approx(shear * rho_s * sigma**2 / (18 * air.viscosity), rel=1e-12)

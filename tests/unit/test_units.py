@@ -1,7 +1,7 @@
 import pytest
 
-from granulex import units
-from granulex.errors import SceneError
+from granulex.core import units
+from granulex.core.errors import SceneError
 
 
 def test_quantities_convert_to_si():

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from granulex.cli import main
+from granulex.apps.cli import main
 from granulex.symbolic.verify import expected_statuses, regressions, wall_report
 
 ISSUE_EQUATIONS = ([f"2.{i}" for i in (10, 11, 12, 13, *range(16, 26), *range(38, 60), 63, 64, 66, 67, 68, 69, 70,

@@ -108,7 +108,7 @@ def test_superposition_of_stress_ratios_and_fluxes():
 
 
 def test_gap_too_large_is_rejected():
-    from granulex.errors import SceneError
+    from granulex.core.errors import SceneError
 
     with pytest.raises(SceneError, match="bump_gap"):
         BumpyFrictionlessWall(1.0, 1.5, 0.9)
