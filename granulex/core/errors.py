@@ -8,15 +8,47 @@ class GranulexError(Exception):
     """Base class of every error granulex raises on purpose."""
 
 
-class SceneError(GranulexError, ValueError):
-    """An invalid scene: a field with a wrong value, dimension or type, or a missing field."""
+class InputError(GranulexError, ValueError):
+    """Bad input of any kind: ``field`` names what was wrong (a scene field, a function argument
+    or a command-line option), ``value`` is what was given and ``expected`` says what would do.
+    The command line reports it in one line and exits with code 2."""
 
     def __init__(self, field: str, value, expected: str):
         self.field = field
         self.value = value
         self.expected = expected
-        shown = "missing" if value is _MISSING else repr(value)
-        super().__init__(f"{field} = {shown}: expected {expected}")
+        super().__init__(f"{field} = {_shown(value)}: expected {expected}")
+
+
+def _shown(value) -> str:
+    if value is _MISSING:
+        return "missing"
+    if isinstance(value, dict):
+        return "[a table]"
+    return repr(value)
+
+
+class SceneError(InputError):
+    """An invalid scene: a field with a wrong value, dimension or type, or a missing field."""
+
+
+class OptionError(InputError):
+    """A bad argument of a function or option of the command line (a grid size, a tolerance,
+    a path, a figure number)."""
+
+
+class UnknownKeyError(SceneError, KeyError):
+    """A key a table does not have: names the key, its closest known key and the known ones."""
+
+    def __init__(self, field: str, value, known, suggestion: str | None):
+        self.known = list(known)
+        self.suggestion = suggestion
+        hint = f"did you mean {suggestion!r}? " if suggestion else ""
+        SceneError.__init__(self, field, value, f"a known key ({hint}known: {', '.join(self.known)})")
+        self.args = (f"{field} = {_shown(value)}: unknown key; {hint}(known: {', '.join(self.known)})",)
+
+    def __str__(self):  # KeyError would otherwise quote the message
+        return self.args[0]
 
 
 class _Missing:
@@ -31,11 +63,13 @@ MISSING = _MISSING
 class UnknownNameError(SceneError, KeyError):
     """A plug-in name that no registry entry matches (with a 'did you mean')."""
 
-    def __init__(self, field: str, value: str, group: str, known, suggestions):
+    def __init__(self, field: str, value: str, group: str, known, suggestions, family_of_value: str | None = None):
         self.group = group
         self.known = sorted(known)
         self.suggestions = list(suggestions)
         hint = f"; did you mean {self.suggestions[0]!r}?" if self.suggestions else ""
+        if family_of_value:
+            hint += f" ({value!r} is {family_of_value})"
         expected = f"one of the registered {group} ({', '.join(self.known)}){hint}"
         SceneError.__init__(self, field, value, expected)
 

@@ -70,7 +70,11 @@ def resolve(group: str, name: str, *, field: str = "name", base: type | None = N
     if name not in candidates:
         suggestions = difflib.get_close_matches(str(name), list(candidates), n=3, cutoff=0.5)
         kind = base.__name__ if base is not None else group.split(".")[1]
-        raise UnknownNameError(field, name, kind, candidates, suggestions)
+        elsewhere = None
+        if name in table:  # registered, but of another family: say which slot it fills
+            family = getattr(resolve(group, name), "family", "")
+            elsewhere = f"a {family} closure: its slot is closures.{family}" if family else None
+        raise UnknownNameError(field, name, kind, candidates, suggestions, elsewhere)
     obj = candidates[name]
     if not isinstance(obj, type):  # an entry point not loaded yet
         obj = obj.load()

@@ -5,7 +5,7 @@ from __future__ import annotations
 import copy
 import difflib
 
-from .errors import MISSING, SceneError
+from .errors import MISSING, SceneError, UnknownKeyError
 
 
 def require(table: dict, key: str, prefix: str):
@@ -15,10 +15,16 @@ def require(table: dict, key: str, prefix: str):
     return table[key]
 
 
+def closest(name: str, known, cutoff: float = 0.6) -> str | None:
+    """The closest of ``known`` to ``name``, or None."""
+    close = difflib.get_close_matches(str(name), list(known), n=1, cutoff=cutoff)
+    return close[0] if close else None
+
+
 def suggestion(name: str, known, cutoff: float = 0.6) -> str:
     """"; did you mean 'x'?" for the closest of ``known`` to ``name``, or ""."""
-    close = difflib.get_close_matches(str(name), list(known), n=1, cutoff=cutoff)
-    return f"; did you mean {close[0]!r}?" if close else ""
+    close = closest(name, known, cutoff)
+    return f"; did you mean {close!r}?" if close else ""
 
 
 def check_keys(table, allowed, prefix: str):
@@ -28,8 +34,7 @@ def check_keys(table, allowed, prefix: str):
         raise SceneError(prefix, table, "a table")
     for key in table:
         if key not in allowed:
-            raise SceneError(f"{prefix}.{key}" if prefix else key, table[key],
-                             f"no such field (known: {', '.join(allowed)}){suggestion(key, allowed)}")
+            raise UnknownKeyError(f"{prefix}.{key}" if prefix else key, table[key], allowed, closest(key, allowed))
 
 
 def with_changes(table: dict, set_: dict | None = None, unset=()) -> dict:

@@ -95,6 +95,8 @@ def number(field: str, value, *, low=None, high=None, low_open=False, high_open=
                 raise SceneError(field, value, expected) from None
             if isinstance(q, ureg.Quantity) and q.dimensionless:
                 value = float(q.to("dimensionless").magnitude)
+            elif isinstance(q, ureg.Quantity):
+                raise SceneError(field, value, f"{expected} (a plain number: it takes no unit)")
             else:
                 raise SceneError(field, value, expected)
         else:

@@ -16,7 +16,7 @@ from pathlib import Path
 from attrs import define, evolve, field
 
 from ..core import registry, units
-from ..core.errors import MISSING, SceneError
+from ..core.errors import MISSING, OptionError, SceneError
 from ..core.tables import check_keys, require
 from ..physics import closures as closure_families
 from ..physics.boundaries import ImposedPlane, Wall
@@ -129,6 +129,8 @@ class Scene:
     # -------------------------------------------------------------- construction
     @classmethod
     def from_dict(cls, d: dict, source: str = "") -> "Scene":
+        if not d:
+            raise SceneError("scene", source or d, "a scene table (the file is empty)")
         packs = physics_packs()
         check_keys(d, BASE_TABLES + tuple(t for p in packs for t in p.tables), "")
         active = [p for p in packs if p.active(d)]
@@ -256,6 +258,15 @@ def _closures_from_table(given, active, inactive, parts) -> dict:
     return closures
 
 
+def intervals(field: str, n, error=OptionError) -> int:
+    """A number of grid intervals: an even integer ≥ 8 (the Richardson estimate solves on half
+    of them too); else ``error`` (a SceneError for a scene's field) naming ``field``."""
+    if isinstance(n, bool) or not isinstance(n, int) or n < 8 or n % 2:
+        raise error(field, n, "an even integer number of grid intervals >= 8 (the error estimate solves on half "
+                              "of them too)")
+    return n
+
+
 def _integer(field: str, value, low: int, what: str) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < low:
         raise SceneError(field, value, what)
@@ -265,7 +276,7 @@ def _integer(field: str, value, low: int, what: str) -> int:
 def _solver_from_table(t: dict, active) -> SolverOptions:
     kw = {}
     if "points" in t:
-        kw["points"] = _integer("solver.points", t["points"], 8, "an integer number of grid intervals >= 8")
+        kw["points"] = intervals("solver.points", t["points"], SceneError)
     if "tolerance" in t:
         kw["tolerance"] = units.number("solver.tolerance", t["tolerance"], low=0, low_open=True, what="a tolerance")
     if "max_iterations" in t:
