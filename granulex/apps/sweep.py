@@ -25,9 +25,10 @@ from ..core.errors import GranulexError, SceneError
 from ..core.tables import with_changes
 from ..io.api import solve
 from ..io.scene import Scene, scene_table
+from .progress import steps
 
 
-@define(frozen=True)
+@define(frozen=True, repr=False)
 class Case:
     """One combination of the swept inputs: the solution, or the error that ended it."""
 
@@ -39,6 +40,11 @@ class Case:
     @property
     def status(self) -> str:
         return "solved" if self.solution is not None else type(self.error).__name__
+
+    def __repr__(self):
+        inputs = ", ".join(f"{k} = {v!r}" for k, v in self.parameters.items())
+        outcome = repr(self.solution) if self.solution is not None else f"{self.status}: {self.error}"
+        return f"Case({self.index}: {inputs} -> {outcome})"
 
     def row(self) -> dict:
         """The case as one flat row: the swept inputs, the status, and what the solution gives."""
@@ -58,11 +64,26 @@ class Case:
         return row
 
 
-@define(frozen=True)
+@define(frozen=True, repr=False)
 class SweepResult:
+    """The cases of a sweep, in order: ``len(result)``, ``result[k]``, ``for case in result``."""
+
     source: str
     keys: tuple
     cases: tuple
+
+    def __len__(self):
+        return len(self.cases)
+
+    def __iter__(self):
+        return iter(self.cases)
+
+    def __getitem__(self, k):
+        return self.cases[k]
+
+    def __repr__(self):
+        return (f"SweepResult({self.source!r} over {', '.join(self.keys)}: {len(self.solved)} of {len(self)} cases "
+                "solved)")
 
     @property
     def solved(self) -> list:
@@ -74,6 +95,34 @@ class SweepResult:
 
     def table(self) -> list[dict]:
         return [c.row() for c in self.cases]
+
+    def to_xarray(self):
+        """The sweep as an ``xarray.Dataset`` over ``case``: the swept inputs as coordinates, the
+        status and message of every case, the scalars of each solved case (missing, NaN, for a
+        failed one), and the solved cases' profiles over (case, node) when they share a grid.
+        Needs the optional extra ``xarray``."""
+        from ..io.solution import _xarray
+
+        xr = _xarray()
+        rows = self.table()
+        coords = {"case": [c.index for c in self.cases],
+                  **{k: ("case", [str(c.parameters[k]) for c in self.cases]) for k in self.keys}}
+        data = {"status": ("case", [c.status for c in self.cases]), "message": ("case", [r["message"] for r in rows])}
+        scalars = sorted({k for r in rows for k, v in r.items() if isinstance(v, float) and k not in self.keys})
+        for key in scalars:
+            data[key] = ("case", [float(r.get(key, np.nan)) for r in rows])
+        grids = {len(c.solution.y_over_H) for c in self.solved}
+        if len(grids) == 1:
+            n = grids.pop()
+            first = self.solved[0].solution
+            units = first.units()
+            for key in first.columns():
+                values = np.full((len(self), n), np.nan)
+                for i, c in enumerate(self.cases):
+                    if c.solution is not None:
+                        values[i] = c.solution.columns()[key]
+                data[key] = (("case", "node"), values, {"units": units[key]})
+        return xr.Dataset(data, coords=coords, attrs={"source": self.source, "swept": ", ".join(self.keys)})
 
     def write(self, directory, profiles: bool = True) -> Path:
         """sweep.csv (one row per case, failures included), sweep.json (the rows and each
@@ -124,7 +173,8 @@ def sweep(scene, changes: dict, paired: bool = False, **solve_kwargs) -> SweepRe
     else:
         combos = list(itertools.product(*values))
     cases, first_scene_error = [], None
-    for k, combo in enumerate(combos):
+    label = lambda kc: ", ".join(f"{key} = {value}" for key, value in zip(keys, kc[1]))  # noqa: E731
+    for k, combo in steps(list(enumerate(combos)), "sweep", label=label):
         parameters = dict(zip(keys, combo))
         try:
             built = Scene.from_dict(with_changes(table, parameters), source=f"{source} case {k}")

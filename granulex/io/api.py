@@ -2,19 +2,29 @@
 
 from __future__ import annotations
 
+import numbers
+import os
 import time
 
+from ..core.errors import OptionError
 from ..physics.problem import FlowProblem, require_energy_sink
 from ..solvers.driver import model_class, solve_refined
 from .convert import problem_from_scene
-from .scene import DEFAULT_MODEL
+from .scene import DEFAULT_MODEL, Scene, intervals, load_scene
 from .solution import Solution
+
+
+def positive_tolerance(field: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not 0 < value < float("inf"):
+        raise OptionError(field, value, "a positive tolerance")
+    return float(value)
 
 
 def solve(scene_or_problem, n: int | None = None, rtol: float | None = None, tol: float | None = None,
           model: str | None = None, grid: tuple | None = None, continuation: str | None = None):
-    """Solve a scene (or a dimensionless :class:`~granulex.physics.problem.FlowProblem`);
-    returns a :class:`~granulex.io.solution.Solution`.
+    """Solve a scene — a :class:`~granulex.io.scene.Scene`, a bundled example's name or a path to
+    a TOML scene — or a dimensionless :class:`~granulex.physics.problem.FlowProblem`; returns a
+    :class:`~granulex.io.solution.Solution`.
 
     ``n`` grid intervals across the channel (default: the scene's ``solver.points``);
     ``model`` the discrete model by name (default: the scene's ``solver.model``,
@@ -23,22 +33,29 @@ def solve(scene_or_problem, n: int | None = None, rtol: float | None = None, tol
     until the Richardson estimate of the error of u/U, √T/U and ν is below rtol.
     ``continuation`` (default: the scene's ``solver.continuation``, "auto") names the solution
     strategy, e.g. "stokes" for the branch of a gas scene connected to St → ∞; it is applied
-    on the coarse grid, whose solution starts the finer ones.
+    on the coarse grid, whose solution starts the finer ones. A requested ``rtol`` that the
+    finest grid (16384 intervals) cannot meet is reported in the solution's warnings and
+    ``tolerance_met`` (the command line exits with code 4).
     """
     t0 = time.perf_counter()
+    if isinstance(scene_or_problem, (str, os.PathLike)):
+        scene_or_problem = load_scene(scene_or_problem)
     if isinstance(scene_or_problem, FlowProblem):
         problem, scene, options = scene_or_problem, None, None
-    else:
+    elif isinstance(scene_or_problem, Scene):
         scene = scene_or_problem
         problem = problem_from_scene(scene)
         options = scene.solver
-    n = n or (options.points if options else 128)
-    rtol = rtol if rtol is not None else (options.rtol if options else None)
-    tol = tol or (options.tolerance if options else 1e-10)
+    else:
+        raise OptionError("scene", type(scene_or_problem).__name__, "a Scene, a bundled example's name, a path to a "
+                                                                     "TOML scene, or a FlowProblem")
+    n = intervals("n", n) if n is not None else (options.points if options else 128)
+    rtol = positive_tolerance("rtol", rtol) if rtol is not None else (options.rtol if options else None)
+    tol = positive_tolerance("tol", tol) if tol is not None else (options.tolerance if options else 1e-10)
     max_iter = options.max_iterations if options else 60
     continuation = continuation or (options.continuation if options else "auto")
     require_energy_sink(problem)
     cls = model_class(model or (options.model if options else DEFAULT_MODEL))
     grid = tuple(grid) if grid is not None else cls.default_grid(n, problem)
     model_, z, hist, path, err, iterations = solve_refined(problem, cls, grid, tol, max_iter, rtol, continuation)
-    return Solution.build(scene, model_, z, hist, path, err, time.perf_counter() - t0, iterations)
+    return Solution.build(scene, model_, z, hist, path, err, time.perf_counter() - t0, iterations, rtol)

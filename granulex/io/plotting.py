@@ -14,18 +14,23 @@ def plot_solution(sol, path=None):
 
     two_d = "z_over_W" in sol.fields_2d
     fig, axes = plt.subplots(2 if two_d else 1, 3, figsize=(10, 7.2 if two_d else 3.6), squeeze=False)
-    y = sol.x_over_H
+    y = sol.y_over_H
+    U = sol.scales["U_m_per_s"]
     labels = ("$u/U$", "$T^{1/2}/U$", r"$\nu$")
-    for ax, data, label in zip(axes[0], (sol.u_over_U, sol.sqrtT_over_U, sol.nu), labels):
-        ax.plot(data, y, "k-")
+    physical = ("$u$ [m/s]", "$T^{1/2}$ [m/s]", None)  # velocities also in m/s, on the top axis
+    for ax, data, label, top in zip(axes[0], (sol.u_over_U, sol.sqrtT_over_U, sol.nu), labels, physical):
         prefix = {"$u/U$": "u_", r"$\nu$": "nu_"}.get(label)
-        for name, profile in sol.profiles.items():
-            if prefix and name.startswith(prefix):
-                ax.plot(profile, y, "--", label=name)
-                ax.legend(fontsize=7)
+        others = {name: profile for name, profile in sol.profiles.items() if prefix and name.startswith(prefix)}
+        ax.plot(data, y, "k-", label=label + (" (total)" if label == r"$\nu$" else " (solid)"))
+        for name, profile in others.items():
+            ax.plot(profile, y, "--", label=name)
+        if others:
+            ax.legend(fontsize=7)
         ax.set_xlabel(label + (" (side-wall average)" if two_d else ""))
         ax.set_ylabel("$y/H$")
         ax.grid(alpha=0.3)
+        if top:
+            ax.secondary_xaxis("top", functions=(lambda v: v * U, lambda v: v / U)).set_xlabel(top, fontsize=8)
     if two_d:
         f = sol.fields_2d
         for ax, key, label in zip(axes[1], ("u_over_U_2d", "sqrtT_over_U_2d", "nu_2d"), labels):

@@ -1,4 +1,11 @@
-"""Solutions: profiles, wall quantities, energy budget, convergence record and provenance."""
+"""Solutions: profiles, wall quantities, energy budget, convergence record and provenance.
+
+A solution is dimensionless (lengths in σ, velocities in U, stresses in ρ_s U²) and carries
+the scene's scales, so every output also has its physical value: the profiles' columns in
+m, m/s, m²/s² and Pa (:meth:`Solution.columns`), the walls' slip in m/s and stresses in Pa,
+the energy budget in W/m², and an xarray Dataset with units as attributes
+(:meth:`Solution.to_xarray`, the ``xarray`` extra).
+"""
 
 from __future__ import annotations
 
@@ -12,8 +19,31 @@ from pathlib import Path
 import numpy as np
 from attrs import define, field
 
+from ..core.errors import OptionError
 from ..models.base import profile_name
 from .plotting import plot_solution
+
+# dimensionless column -> (physical column, the scale it is multiplied by, unit)
+PHYSICAL = {"y_over_H": ("y_m", "H_m", "m"), "u_over_U": ("u_m_per_s", "U", "m/s"),
+            "sqrtT_over_U": ("sqrtT_m_per_s", "U", "m/s"), "P_over_rhosU2": ("P_Pa", "rho_U2", "Pa")}
+
+
+def _with_physical_units(wall: dict, P: float, scales: dict) -> dict:
+    """A wall row with its physical values: the slip and the wall speed [m/s], and the normal
+    and shear stresses N = P and S = (S/N) N [Pa] (3.22). (The energy flux through the wall,
+    in W/m², is the wall's term of the energy budget.)"""
+    U, rho = scales["U_m_per_s"], scales["rho_s_kg_per_m3"]
+    N = float(np.real(P)) * rho * U**2
+    return {**wall, "slip_m_per_s": wall["slip_over_U"] * U, "wall_speed_m_per_s": wall["wall_speed_over_U"] * U,
+            "normal_stress_Pa": N, "shear_stress_Pa": wall["stress_ratio"] * N}
+
+
+def _xarray():
+    try:
+        import xarray
+    except ImportError:
+        raise OptionError("to_xarray", "xarray", 'the optional extra: pip install "granulex[xarray]"') from None
+    return xarray
 
 
 def _jsonable(obj):
@@ -39,13 +69,16 @@ def _versions() -> dict:
     return out
 
 
-@define(frozen=True)
+@define(frozen=True, repr=False)
 class Solution:
     """A converged, fully developed profile (dimensionless: lengths in σ, velocities in U,
-    stresses in ρ_s U²; ``scales`` turns them back into SI)."""
+    stresses in ρ_s U²; ``scales`` turns them back into SI). ``y_over_H`` is the position
+    across the flow, from the boundary at x = 0 (the inner cylinder of an annulus). With a
+    requested ``rtol`` that the finest grid did not meet, ``tolerance_met`` is False and the
+    warnings say so."""
 
     title: str
-    x_over_H: np.ndarray
+    y_over_H: np.ndarray
     r_over_sigma: np.ndarray | None
     u_over_U: np.ndarray
     sqrtT_over_U: np.ndarray
@@ -71,9 +104,11 @@ class Solution:
     fields_2d: dict = field(factory=dict)  # cross-section model: z_over_W and the (y, z) fields
     profiles: dict = field(factory=dict)  # further profiles over the nodes (e.g. u_g_over_U, nu_A)
     effect_reports: dict = field(factory=dict)  # what each effect reports (wall stresses, ...)
+    rtol: float | None = None  # the requested discretisation error, if any
+    tolerance_met: bool = True
 
     @classmethod
-    def build(cls, scene, model, z, history, path, error, wall_time, iterations):
+    def build(cls, scene, model, z, history, path, error, wall_time, iterations, rtol=None):
         pb = model.problem
         out = model.summarise(z)
         nu_all = np.asarray(out["extra"].get("nu_2d", out["nu"])).ravel()
@@ -100,6 +135,12 @@ class Solution:
             for key, value in report.items():
                 if np.ndim(value) == 1 and len(value) == n_nodes:
                     profiles[profile_name(key)] = np.asarray(value)
+        tolerance_met = rtol is None or max(error.values()) <= rtol
+        if not tolerance_met:
+            warnings.append(f"rtol = {rtol:g} was not met: the estimated error is {max(error.values()):.3g} on "
+                            f"{model.grid[0]} intervals, the finest grid tried")
+        scales = dict(pb.scales)
+        walls = [_with_physical_units(w, P, scales) for w, P in zip(out["walls"], (out["P"][0], out["P"][-1]))]
         provenance = {"versions": dict(_versions()), "scene": scene.source if scene else "",
                       "walls": [w.describe() for w in pb.walls],
                       "side_walls": [w.describe() for w in pb.side_walls],
@@ -107,19 +148,24 @@ class Solution:
                       "method": model.method}
         return cls(
             title=scene.title if scene else "",
-            x_over_H=out["x_over_H"], r_over_sigma=out["r_over_sigma"],
-            u_over_U=out["u"], sqrtT_over_U=out["w"], nu=out["nu"], pressure=out["P"], walls=out["walls"],
+            y_over_H=out["x_over_H"], r_over_sigma=out["r_over_sigma"],
+            u_over_U=out["u"], sqrtT_over_U=out["w"], nu=out["nu"], pressure=out["P"], walls=walls,
             energy_budget=out["budget"], active_effects=model.active_effects, nu_bar_target=pb.nu_bar,
             nu_bar=out["nu_bar"], residual=out["residual"], residual_history=list(history), iterations=iterations,
             error_estimate=error, wall_time_s=wall_time, n=model.grid[0], H_over_sigma=pb.H,
-            scales=dict(pb.scales), closures=closures, continuation_path=list(path), warnings=warnings,
+            scales=scales, closures=closures, continuation_path=list(path), warnings=warnings,
             provenance=provenance, fields_2d=extra if two_d else {}, profiles=profiles,
-            effect_reports=_jsonable(out.get("effects", {})))
+            effect_reports=_jsonable(out.get("effects", {})), rtol=rtol, tolerance_met=tolerance_met)
+
+    def __repr__(self):
+        return (f"Solution({self.title or 'untitled'!r}: {self.provenance.get('model', '')} on {self.n} intervals, "
+                f"ν̄ = {self.nu_bar:.4g}, residual {self.residual:.1e}, estimated error {self.error:.1e}, "
+                f"{len(self.warnings)} warning(s))")
 
     # ------------------------------------------------------------------ derived
     @property
     def budget_closure(self) -> float:
-        """|Σ terms| / Σ |terms| of the fluctuation-energy budget."""
+        """abs(Σ terms) / Σ abs(terms) of the fluctuation-energy budget: 0 when it closes."""
         vals = np.array(list(self.energy_budget.values()))
         return float(abs(vals.sum()) / np.abs(vals).sum())
 
@@ -128,7 +174,26 @@ class Solution:
         return max(self.error_estimate.values())
 
     def wall(self, name: str) -> dict:
-        return next(w for w in self.walls if w["name"] == name)
+        """The row of the bounding wall ``name`` (slip, S/N, Q/(N√T), and their physical values)."""
+        for w in self.walls:
+            if w["name"] == name:
+                return w
+        raise OptionError("wall", name, f"one of this solution's walls ({', '.join(w['name'] for w in self.walls)})")
+
+    @property
+    def H_m(self) -> float:
+        """The flow width H [m]."""
+        return self.H_over_sigma * self.scales["sigma_m"]
+
+    def _scale(self, which: str) -> float:
+        U = self.scales["U_m_per_s"]
+        return {"H_m": self.H_m, "U": U, "rho_U2": self.scales["rho_s_kg_per_m3"] * U**2}[which]
+
+    @property
+    def energy_budget_W_per_m2(self) -> dict:
+        """The energy budget in W/m² of wall area (the dimensionless one is in ρ_s U³)."""
+        scale = self.scales["rho_s_kg_per_m3"] * self.scales["U_m_per_s"] ** 3
+        return {k: v * scale for k, v in self.energy_budget.items()}
 
     def summary(self) -> dict:
         return {
@@ -140,12 +205,15 @@ class Solution:
             "walls": self.walls,
             "energy_budget": self.energy_budget,
             "energy_budget_units": "rho_s U^3 per unit wall area",
+            "energy_budget_W_per_m2": self.energy_budget_W_per_m2,
             "energy_budget_closure": self.budget_closure,
             "residual": self.residual,
             "residual_history": self.residual_history,
             "iterations": self.iterations,
             "error_estimate": self.error,
             "error_estimate_by_field": self.error_estimate,
+            "rtol": self.rtol,
+            "tolerance_met": self.tolerance_met,
             "grid_intervals": self.n,
             "wall_time_s": self.wall_time_s,
             "closures": self.closures,
@@ -158,13 +226,53 @@ class Solution:
 
     # ------------------------------------------------------------------ output
     def columns(self) -> dict:
-        cols = {"y_over_H": self.x_over_H}
+        """The profiles by column name: dimensionless (y/H, ν, u/U, √T/U, P/(ρ_s U²), and the
+        profiles the effects add), then the same in physical units (y [m], u, √T and further
+        velocities [m/s], T [m²/s²], P [Pa]); the unit is in each name."""
+        cols = {"y_over_H": self.y_over_H}
         if self.r_over_sigma is not None:
             cols["r_over_sigma"] = self.r_over_sigma
         cols.update(nu=self.nu, u_over_U=self.u_over_U, sqrtT_over_U=self.sqrtT_over_U,
                     P_over_rhosU2=self.pressure)
         cols.update(self.profiles)
-        return cols
+        physical = {}
+        for key, value in cols.items():
+            if key in PHYSICAL:
+                name, scale, _ = PHYSICAL[key]
+            elif key.endswith("_over_U"):  # a velocity an effect adds, e.g. u_g_over_U
+                name, scale = key[: -len("_over_U")] + "_m_per_s", "U"
+            else:
+                continue
+            physical[name] = np.asarray(value) * self._scale(scale)
+            if key == "sqrtT_over_U":
+                physical["T_m2_per_s2"] = physical[name] ** 2
+        return {**cols, **physical}
+
+    def units(self) -> dict:
+        """The unit of each column of :meth:`columns` ("1" for a dimensionless one)."""
+        known = {name: unit for name, _, unit in PHYSICAL.values()}
+        return {k: known.get(k, "m/s" if k.endswith("_m_per_s") else "m^2/s^2" if k.endswith("_m2_per_s2") else "1")
+                for k in self.columns()}
+
+    def to_xarray(self):
+        """The profiles as an ``xarray.Dataset`` over the nodes (coordinate ``y_over_H``, and
+        ``y_m``), each variable with its unit in ``attrs["units"]``, the scalars of the summary
+        as dataset attributes. Needs the optional extra ``xarray`` (``pip install
+        "granulex[xarray]"``)."""
+        xr = _xarray()
+        cols, units = self.columns(), self.units()
+        coords = {"y_over_H": ("node", self.y_over_H, {"units": "1"}), "y_m": ("node", cols["y_m"], {"units": "m"})}
+        data = {k: ("node", np.asarray(v), {"units": units[k]}) for k, v in cols.items() if k not in coords}
+        attrs = {"title": self.title, "model": self.provenance.get("model", ""), "nu_bar": self.nu_bar,
+                 "H_over_sigma": self.H_over_sigma, "grid_intervals": self.n, "residual": self.residual,
+                 "error_estimate": self.error, "tolerance_met": int(self.tolerance_met),
+                 **{f"scale_{k}": v for k, v in self.scales.items()}}
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+    def write_netcdf(self, path):
+        """:meth:`to_xarray` written as NetCDF (scipy's writer: no further library needed)."""
+        self.to_xarray().to_netcdf(path, engine="scipy")
+        return Path(path)
 
     def write_csv(self, path):
         cols = self.columns()
@@ -179,7 +287,7 @@ class Solution:
 
     def write_cross_section_csv(self, path):
         f = self.fields_2d
-        y, z = np.meshgrid(self.x_over_H, f["z_over_W"], indexing="ij")
+        y, z = np.meshgrid(self.y_over_H, f["z_over_W"], indexing="ij")
         cols = {"y_over_H": y, "z_over_W": z}
         cols.update({key[:-3]: value for key, value in f.items() if key.endswith("_2d")})  # nu, u_over_U, …
         with open(path, "w", newline="") as fh:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core import registry
-from ..core.errors import ConvergenceError, GranulexError
+from ..core.errors import ConvergenceError, OptionError
 from .continuation import Attempt, Continuation, homotopy
 from .diagnose import FALLBACK_HINT, best_hint, diagnose
 from .newton import newton_with_restarts, pseudo_transient
@@ -137,7 +137,7 @@ def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rt
     grid until the estimate meets it. Returns (model, z, residual history, continuation
     path, error estimate by field, Newton iterations)."""
     if any(g % 2 for g in grid):
-        raise GranulexError(f"grid = {grid}: expected even numbers of intervals (Richardson uses half of each)")
+        raise OptionError("grid", grid, "even numbers of intervals (the error estimate solves on half of each)")
     coarse = solve_problem(problem, tuple(g // 2 for g in grid), tol, max_iter, model_cls=model_cls,
                            continuation=continuation)
     iterations = len(coarse[2]) - 1

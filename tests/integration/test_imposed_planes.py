@@ -31,7 +31,7 @@ def _mm(v):
 def planes_dict(d, full, j, k, sigma, U):
     """The region between nodes j and k of the full-cell solution ``full`` of scene dict ``d``,
     bounded by imposed planes carrying its u and √T (scene scales: σ [m], U [m/s])."""
-    x = full.x_over_H * full.H_over_sigma
+    x = full.y_over_H * full.H_over_sigma
     sub = copy.deepcopy(d)
     sub["geometry"] = {"type": "channel", "plane_separation": _mm((x[k] - x[j]) * sigma),
                        **({"side_wall_gap": d["geometry"]["side_wall_gap"]} if "side_wall_gap" in d["geometry"] else {})}
@@ -86,7 +86,7 @@ def test_single_species_planes_reproduce_the_full_cell(cell, request):
     U = problem_from_scene(scene).scales["U_m_per_s"]
     sub_d = planes_dict(d, full, J, K, scene.reference_phase.diameter, U)
     sub = granulex.solve(scene_from(sub_d))
-    assert sub.H_over_sigma == pytest.approx((full.x_over_H[K] - full.x_over_H[J]) * full.H_over_sigma, rel=1e-14)
+    assert sub.H_over_sigma == pytest.approx((full.y_over_H[K] - full.y_over_H[J]) * full.H_over_sigma, rel=1e-14)
     assert_reproduces(sub, full, slice(J, K + 1))
     assert_planes_met(sub, full.u_over_U[[J, K]], full.sqrtT_over_U[[J, K]])
     if cell == "couette":  # the stress through a plane is the wall's (uniform without body force or side walls)
@@ -103,7 +103,7 @@ def test_one_plane_and_one_wall(couette):
     a bump of diameter −σ (it sits at the sphere centres), so H = H_full − x_J."""
     d, scene, full = couette
     sigma = scene.reference_phase.diameter
-    x = full.x_over_H * full.H_over_sigma
+    x = full.y_over_H * full.H_over_sigma
     sub_d = copy.deepcopy(d)
     d0 = float(granulex.ureg.Quantity(d["walls"]["bottom"]["bump_diameter"]).to("m").magnitude)
     Y = float(granulex.ureg.Quantity(d["geometry"]["bump_centre_separation"]).to("m").magnitude)
@@ -144,7 +144,7 @@ def mixture_planes_dict(d, scene, full, j, k):
     th = problem_from_scene(scene).part("mixture").theory
     U = problem_from_scene(scene).scales["U_m_per_s"]
     sub = planes_dict(d, full, j, k, scene.reference_phase.diameter, U)
-    x = full.x_over_H[j:k + 1]
+    x = full.y_over_H[j:k + 1]
     n = {i: np.trapezoid(full.profiles[f"nu_{i}"][j:k + 1] / th.v[i], x) for i in "AB"}
     sub["species"]["A"]["number_fraction"] = float(n["A"] / (n["A"] + n["B"]))
     return sub
@@ -270,7 +270,7 @@ def test_fig3_11_planes_carry_the_full_cell_solution():
     cell's estimated discretisation error), and the cell's interior has the thesis's
     composition ν̄_A/ν̄ = 0.11/0.28."""
     cell = granulex.solve(granulex.load_scene("binary_fig3_11_cell"))
-    x = cell.x_over_H * cell.H_over_sigma
+    x = cell.y_over_H * cell.H_over_sigma
     a, b = _interior(cell)
     planes = example_dict("binary_fig3_11")
     assert float(granulex.ureg.Quantity(planes["geometry"]["plane_separation"]).to("m").magnitude) == pytest.approx(
@@ -293,7 +293,7 @@ def test_fig3_11_interior_solves_with_both_theories(theory):
     scene = scene_from(d)
     sol = granulex.solve(scene)
     th = problem_from_scene(scene).part("mixture").theory
-    y = sol.x_over_H
+    y = sol.y_over_H
     assert np.trapezoid(sol.nu, y) == pytest.approx(0.28, rel=1e-10)
     assert np.trapezoid(sol.profiles["nu_A"], y) == pytest.approx(0.11, rel=1e-5)  # n_A/n printed to 6 digits
     assert sol.budget_closure < 1e-10

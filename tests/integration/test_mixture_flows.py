@@ -73,7 +73,7 @@ def test_each_species_mean_number_density_is_exact(theory):
     th = problem_from_scene(scene).part("mixture").theory
     X, nu_bar = scene.part("mixture").number_fraction_A, sol.nu_bar_target
     n_bar = nu_bar / (th.v["A"] * X + th.v["B"] * (1 - X))
-    y = sol.x_over_H
+    y = sol.y_over_H
     for i, target in (("A", X * n_bar), ("B", (1 - X) * n_bar)):
         n_i = sol.profiles[f"nu_{i}"] / th.v[i]
         assert np.trapezoid(n_i, y) == pytest.approx(target, rel=1e-10, abs=0)

@@ -212,7 +212,7 @@ def test_fig3_12_both_theories_agree_qualitatively():
             assert np.sign(ex.profiles[f"phi_{i}"][wall] - 1.0) == np.sign(si.profiles[f"phi_{i}"][wall] - 1.0)
     rising = [(s.profiles["phi_A"] - 1.0) * np.sign(s.profiles["phi_A"][-1] - 1.0) for s in (ex, si)]
     assert all(np.all(np.diff(f) > 0) for f in rising)  # one crossing each, for np.interp
-    crossing = [np.interp(0.0, f, s.x_over_H) for f, s in zip(rising, (ex, si))]
+    crossing = [np.interp(0.0, f, s.y_over_H) for f, s in zip(rising, (ex, si))]
     assert 0.0 < crossing[0] < 1.0 and abs(crossing[0] - crossing[1]) < 0.1
 
 

@@ -136,7 +136,7 @@ def test_both_baselines_on_body_force_and_rarefied_scenes(name):
     # measured 1.9e-4 (Fig. 3.4: ν crosses the g₀ kink at 0.49) and 2e-7 (Kn = 0.75)
     assert max(nodal_errors(pic, ref).values()) < 5e-4
     bvp = solve_bvp_baseline(pb, tol=1e-8)
-    f = bvp.at(ref.x_over_H * pb.H)
+    f = bvp.at(ref.y_over_H * pb.H)
     assert bvp.converged and max(float(np.max(np.abs(f[k] - getattr(ref, a)))) for k, a in FIELDS) < 2e-6
 
 
@@ -147,7 +147,7 @@ def test_solve_bvp_agrees_with_production(name, jac):
     pb, ref = problem(name), reference(name)
     res = solve_bvp_baseline(pb, tol=1e-8, jac=jac)
     assert res.converged, res.message
-    f = res.at(ref.x_over_H * pb.H)
+    f = res.at(ref.y_over_H * pb.H)
     err = {k: float(np.max(np.abs(f[k] - getattr(ref, a)))) for k, a in FIELDS}
     print(f"\n{name} solve_bvp(tol=1e-8, jac={jac}) vs production n={N_REF}: {err}")
     # measured ≤ 2.4e-7: the production solver's own error at n = 1024
