@@ -78,7 +78,7 @@ def Re_T0(nu):
 
 
 class SanganiStokes(ViscousDissipation):
-    """R_diss at vanishing Reynolds number (Sangani et al. 1996; thesis Eq. 4.7 at Re_T → 0):
+    """R_diss at vanishing Reynolds number, Sangani et al. (1996): Eq. (4.7) at Re_T → 0.
 
     R_diss = R_diss,s = 1 + (3/√2)ν^½ + (135/64)ν ln ν + 7.4221ν + G(ν) ln(1/ε_m).
 
@@ -99,7 +99,9 @@ class SanganiStokes(ViscousDissipation):
 
 
 class VerbergKoch(ViscousDissipation):
-    """Verberg & Koch's finite-Reynolds fit, Eq. (4.7): R_diss = R_diss,0(ν) + K(ν) Re_T with
+    """Verberg & Koch's fit of the viscous dissipation at finite Reynolds number, Eq. (4.7).
+
+    R_diss = R_diss,0(ν) + K(ν) Re_T with
 
     Re_T ≤ Re_T,0:  R_diss,0 = R_diss,s (… + 7.4221ν …), K = K_s = ν(3.1490 − 8.5426ν + 24.9271ν²);
     Re_T >  Re_T,0: R_diss,0 = R_diss,l (… + 14.7569ν …), K = K_l = ν(2.2423 − 7.1515ν + 19.9250ν²);

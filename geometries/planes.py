@@ -18,9 +18,10 @@ PLANE_KEYS = ("type", "velocity", "fluctuation_velocity", "granular_temperature"
 
 @define(frozen=True)
 class ImposedStatePlane(ImposedPlane):
-    """A plane across the flow where u and T are imposed instead of a wall condition
-    (thesis §3.2.3, Fig. 3.11: "we set the values of u and T measured in the simulations at
-    y/Y = 0.1 and 0.55"), so that an interior region is solved without the walls' influence.
+    """A plane across the flow where u and T are imposed instead of a wall condition (§3.2.3).
+
+    Thesis Fig. 3.11: "we set the values of u and T measured in the simulations at y/Y = 0.1
+    and 0.55", so that an interior region is solved without the walls' influence.
 
     Scene keys: ``velocity`` (u at the plane, m/s, required) and exactly one of
     ``fluctuation_velocity`` (√T, m/s; for a binary mixture w = (T/m̄)^½ with m̄ = m_AB/2,

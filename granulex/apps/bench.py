@@ -1,6 +1,6 @@
 """Work–precision benchmark: what a digit of accuracy costs, for each method, in one run.
 
-``granulex bench [--quick] [--out DIR]`` (or ``python -m granulex.apps.bench``) solves a fixed
+``granulex bench [--quick] [--out DIR]`` solves a fixed
 set of scenes with the default solver and the baselines of Appendix C over a range of
 resolutions or tolerances, measures the true error against a reference (Richardson
 extrapolation of the finest default solutions, checked against a tight ``solve_bvp`` in
@@ -17,9 +17,7 @@ asserts them.
 
 from __future__ import annotations
 
-import argparse
 import json
-import sys
 import time
 import tracemalloc
 from pathlib import Path
@@ -29,6 +27,7 @@ import numpy as np
 from ..io.api import solve
 from ..io.convert import problem_from_scene
 from ..io.scene import load_scene
+from .progress import note, steps
 
 FIELDS = ("u", "w", "nu")
 ONE_D = ("rectilinear_fig3_2", "symmetric_couette", "couette_fig3_5")
@@ -58,7 +57,7 @@ def _timed(fn, repeats: int):
 
 def _newton_1d(problem, n, model=None):
     sol = solve(problem, n=n, model=model)
-    return sol.x_over_H, {"u": sol.u_over_U, "w": sol.sqrtT_over_U, "nu": sol.nu}, True
+    return sol.y_over_H, {"u": sol.u_over_U, "w": sol.sqrtT_over_U, "nu": sol.nu}, True
 
 
 def _picard(problem, n):
@@ -81,7 +80,7 @@ def _bvp(jac):
 def _newton_2d(problem, grid):
     sol = solve(problem, grid=grid, model="cross_section")
     f = sol.fields_2d
-    grid = (sol.x_over_H, f["z_over_W"])
+    grid = (sol.y_over_H, f["z_over_W"])
     return grid, {"u": f["u_over_U_2d"], "w": f["sqrtT_over_U_2d"], "nu": f["nu_2d"]}, True
 
 
@@ -140,6 +139,7 @@ def run(quick: bool = False, log=print) -> dict:
     rows, checks, accuracy_knob = [], {}, []
     for name in p["scenes_1d"]:
         problem = problem_from_scene(load_scene(name))
+        note(f"{name}: the reference, Richardson-extrapolated from {p['reference']} intervals ...")
         ref = reference_1d(problem, p["reference"])
         methods = [("newton", _newton_1d, p["newton"]), ("picard", _picard, p["picard"]),
                    ("solve_bvp", _bvp("complex-step"), p["bvp"]), ("solve_bvp_fd_jacobian", _bvp(None), p["bvp"][:3])]
@@ -149,13 +149,15 @@ def run(quick: bool = False, log=print) -> dict:
                 rows.append(row)
                 log(_format_row(row))
         # the reference against a tight solve_bvp, independent of the default solver
+        note(f"{name}: the reference against solve_bvp at tol = 1e-9 ...")
         x, f, ok = _bvp("complex-step")(problem, 1e-9)
         checks[name] = {"reference_vs_tight_solve_bvp": error_1d(x, f, ref) if ok else None}
         if name == ONE_D[0]:
-            accuracy_knob = [_rtol_row(problem, rtol, ref) for rtol in p["rtol"]]
+            accuracy_knob = [_rtol_row(problem, rtol, ref) for rtol in steps(p["rtol"], f"{name}: solve(rtol)")]
     for name in p["other_models"]:
         scene = load_scene(name)
         problem, model = problem_from_scene(scene), scene.solver.model
+        note(f"{name}: the reference, Richardson-extrapolated from {p['reference']} intervals ...")
         ref = reference_1d(problem, p["reference"], model)
         for n in p["newton"]:
             row = _measure(name, "newton", lambda pb, n: _newton_1d(pb, n, model), problem, n, p["repeats"],
@@ -164,6 +166,7 @@ def run(quick: bool = False, log=print) -> dict:
             log(_format_row(row))
     for name in TWO_D:
         problem = problem_from_scene(load_scene(name))
+        note(f"{name}: the reference, Richardson-extrapolated from a {p['reference_2d']} grid ...")
         ref = reference_2d(problem, p["reference_2d"])
         runs = ([("newton", _newton_2d, g) for g in p["newton_2d"]]
                 + [("newton_square_grid", _newton_2d, g) for g in p["square_2d"]]
@@ -181,7 +184,7 @@ def _rtol_row(problem, rtol, ref) -> dict:
     t0 = time.perf_counter()
     sol = solve(problem, n=16, rtol=rtol)
     t = time.perf_counter() - t0
-    true = error_1d(sol.x_over_H, {"u": sol.u_over_U, "w": sol.sqrtT_over_U, "nu": sol.nu}, ref)
+    true = error_1d(sol.y_over_H, {"u": sol.u_over_U, "w": sol.sqrtT_over_U, "nu": sol.nu}, ref)
     return {"rtol": rtol, "estimated_error": sol.error, "true_error": true, "n": sol.n, "time_s": t}
 
 
@@ -353,14 +356,6 @@ def figures(result: dict, out: Path):
     plt.close(fig)
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="granulex bench", description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="a reduced sweep (under a minute)")
-    parser.add_argument("--out", default="bench", help="output directory (default: bench/)")
-    args = parser.parse_args(argv)
-    return bench(args.quick, args.out)
-
-
 def bench(quick: bool, out_dir) -> int:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -375,6 +370,3 @@ def bench(quick: bool, out_dir) -> int:
           f"{out / 'order.png'}")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

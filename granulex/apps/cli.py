@@ -1,79 +1,113 @@
-"""Command line: ``granulex run | sweep | examples | show | verify | bench | figure``.
+"""The command line of granulex: run, sweep, examples, show, verify, bench, figure.
 
-Exit codes: 0 success, 2 invalid scene or usage (one line on stderr naming the field,
-the value and what was expected), 3 solver failure (one line with the final residual;
-for a sweep: some case failed, and every case, failed or not, is in the written table).
+Every failure is one line on stderr and an exit code (EXIT_CODES); ``--debug`` shows the
+traceback of an internal error instead.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import shutil
+import os
 import sys
 import tomllib
+import warnings
+from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
-from ..core import registry
-from ..core.errors import ConvergenceError, GranulexError, SceneError
-from ..io.api import solve
+from ..core.errors import ConvergenceError, GranulexError, InputError, OptionError, SceneError
+from ..io.api import positive_tolerance, solve
 from ..io.examples import example_names, example_path, example_summary
-from ..io.scene import load_scene
+from ..io.scene import intervals, load_scene
+from . import catalogue
 from .figures import FIGURES
+from .paths import output_directory, output_file
+from .progress import set_quiet, steps
+
+EXIT_CODES = {
+    0: "success",
+    1: "an internal error (a bug): a one-line summary; rerun with --debug for the traceback",
+    2: "bad input of any kind: a scene, an option or a path (one line naming it, the value and what was expected)",
+    3: "no converged solution (one line with the final residual and the likely cause; for a sweep: a case "
+       "failed, and every case is in the written table)",
+    4: "a tolerance not met: the solution is written, but the requested rtol was not reached",
+}
+EPILOG = "exit codes:\n" + "\n".join(f"  {code}  {what}" for code, what in EXIT_CODES.items())
 
 
+def _points(args):
+    return intervals("--points", args.points) if args.points is not None else None
+
+
+# ------------------------------------------------------------------ commands
 def _run(args) -> int:
+    out = output_directory("--out", args.out or Path("granulex-out") / Path(str(args.scene)).stem, create=False)
+    rtol = positive_tolerance("--rtol", args.rtol) if args.rtol is not None else None
     scene = load_scene(args.scene)
-    sol = solve(scene, n=args.points, rtol=args.rtol)
-    out = Path(args.out) if args.out else Path("granulex-out") / Path(str(args.scene)).stem
+    with warnings.catch_warnings(record=True) as caught:  # shown once, below, with the solution's own
+        warnings.simplefilter("always")
+        sol = solve(scene, n=_points(args), rtol=rtol)
     sol.write(out)
-    walls = ", ".join(f"{w['name']} slip {w['slip_over_U']:+.4f}" for w in sol.walls)
+    walls = ", ".join(f"{w['name']} slip {w['slip_over_U']:+.4f} ({w['slip_m_per_s']:+.4g} m/s)" for w in sol.walls)
     print(f"{scene.title or args.scene}")
     print(f"  solved on {sol.n} intervals in {sol.wall_time_s:.3f} s: residual {sol.residual:.2e}, "
           f"estimated error {sol.error:.2e}, mean volume fraction {sol.nu_bar:.6f}")
     print(f"  effects: {', '.join(sol.active_effects)}; {walls}")
-    for warning in sol.warnings:
+    shown = list(dict.fromkeys(sol.warnings + [str(w.message) for w in caught]))
+    for warning in shown:
         print(f"  warning: {warning}")
     print(f"  wrote {out / 'profiles.csv'}, {out / 'summary.json'}, {out / 'profiles.png'}")
+    if not sol.tolerance_met:
+        print(f"granulex: rtol = {rtol:g} not met (estimated error {sol.error:.3g} on the finest grid, "
+              f"{sol.n} intervals)", file=sys.stderr)
+        return 4
     return 0
 
 
 def _examples(args) -> int:
     if args.action is None:
+        if args.rest:
+            raise OptionError("examples", " ".join(args.rest), "'granulex examples' or 'granulex examples copy NAME DEST'")
         for name in example_names():
             print(f"{name}\t{example_summary(name)}")
         return 0
-    if args.action != "copy" or len(args.rest) != 2:
-        raise SceneError("examples", " ".join([args.action, *args.rest]), "'granulex examples' or "
-                                                                         "'granulex examples copy NAME DIR'")
-    name, directory = args.rest
+    if len(args.rest) != 2:
+        raise OptionError("examples copy", " ".join(args.rest), "NAME DEST (a bundled example and a directory or a "
+                                                                 ".toml file)")
+    name, dest = args.rest
     src = example_path(name)
-    dest = Path(directory)
-    dest.mkdir(parents=True, exist_ok=True)
-    with src.open("rb") as fh, open(dest / f"{name}.toml", "wb") as out:
-        shutil.copyfileobj(fh, out)
-    print(dest / f"{name}.toml")
+    target = Path(dest)
+    if target.is_dir() or target.suffix != ".toml":
+        target = output_directory("DEST", target) / f"{name}.toml"
+    else:
+        target = output_file("DEST", target)
+    if target.exists() and not args.force:
+        raise OptionError("DEST", str(target), "a file that does not exist yet (it would be overwritten; give "
+                                               "--force to replace it)")
+    target.write_text(src.read_text())
+    print(target)
     return 0
 
 
 def _show(args) -> int:
-    for group, rows in registry.catalogue().items():
-        print(f"{group}:")
-        for name, doc in rows:
-            print(f"  {name:28s} {doc}")
+    if args.name:
+        print(catalogue.describe(args.name))
+        return 0
+    print(catalogue.listing())
     return 0
 
 
 def _verify(args) -> int:
     from ..symbolic.verify import format_table, regressions, wall_report
 
-    rows = wall_report()
+    json_path = output_file("--json", args.json) if args.json else None
+    rows = wall_report(each=lambda reports: steps(reports, "verify walls", label=lambda r: r[2]))
     print(format_table(rows))
     agree = sum(r["status"] == "agrees" for r in rows)
     print(f"{len(rows)} equations: {agree} agree, {len(rows) - agree} differ (see docs/verify_walls.md)")
-    if args.json:
-        Path(args.json).write_text(json.dumps([{k: r[k] for k in ("equation", "status", "detail")} for r in rows],
-                                              indent=1))
+    if json_path:
+        json_path.write_text(json.dumps([{k: r[k] for k in ("equation", "status", "detail")} for r in rows], indent=1))
+        print(f"wrote {json_path}")
     lost = regressions(rows)
     if lost:
         print(f"granulex: derivations that used to agree no longer do: {', '.join(lost)}", file=sys.stderr)
@@ -97,10 +131,11 @@ def _sweep(args) -> int:
     for item in args.set:
         key, sep, text = item.partition("=")
         if not sep or not key.strip() or not text.strip():
-            raise SceneError("--set", item, "KEY=VALUE1,VALUE2,... (a dotted scene key and the values to sweep)")
+            raise OptionError("--set", item, "KEY=VALUE1,VALUE2,... (a dotted scene key and the values to sweep)")
         changes[key.strip()] = _sweep_values(key, text)
-    result = sweep(args.scene, changes, paired=args.paired, n=args.points)
-    out = Path(args.out) if args.out else Path("granulex-out") / (Path(str(args.scene)).stem + "-sweep")
+    out = output_directory("--out", args.out or Path("granulex-out") / (Path(str(args.scene)).stem + "-sweep"),
+                           create=False)
+    result = sweep(args.scene, changes, paired=args.paired, n=_points(args))
     table = result.write(out)
     for c in result.cases:
         inputs = ", ".join(f"{k} = {v}" for k, v in c.parameters.items())
@@ -122,68 +157,118 @@ def _figure(args) -> int:
 
 
 def _bench(args) -> int:
+    out = output_directory("--out", args.out)
     if args.startup:
         from .startup import startup
 
-        return startup(args.out)
+        return startup(out)
     from .bench import bench
 
-    return bench(args.quick, args.out)
+    return bench(args.quick, out)
+
+
+# ------------------------------------------------------------------ parser
+class UsageError(OptionError):
+    """A command line argparse refuses: its own message, on one line."""
+
+    def __str__(self):
+        return self.expected
+
+
+class _Parser(argparse.ArgumentParser):
+    """Usage errors are bad input: one line and exit code 2."""
+
+    def error(self, message):
+        raise UsageError(self.prog, None, f"{message} (see {self.prog} --help)")
+
+
+def _package_version() -> str:
+    try:
+        return version("granulex")
+    except PackageNotFoundError:
+        return "unknown"
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="granulex", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="command", required=True)
-    run = sub.add_parser("run", help="solve a scene (bundled example name or TOML path)")
+    common = dict(formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = _Parser(prog="granulex", description="Kinetic-theory predictions of collisional granular and gas-particle "
+                                             "flows in bounded geometries.", epilog=EPILOG, **common)
+    p.add_argument("--version", action="version", version=f"granulex {_package_version()}")
+    p.add_argument("--quiet", action="store_true", help="no progress display")
+    p.add_argument("--debug", action="store_true", help="show the traceback of an internal error")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    run = sub.add_parser("run", help="solve a scene (bundled example name or TOML path)", epilog=EPILOG, **common)
     run.add_argument("scene")
     run.add_argument("--out", help="output directory (default granulex-out/NAME)")
-    run.add_argument("--rtol", type=float, help="target estimated discretisation error (grid refined to meet it)")
-    run.add_argument("--points", type=int, help="grid intervals (overrides solver.points)")
+    run.add_argument("--rtol", type=float, help="target estimated discretisation error (grid refined to meet it; "
+                                                "exit 4 if the finest grid does not)")
+    run.add_argument("--points", type=int, help="grid intervals, even, >= 8 (overrides solver.points)")
     run.set_defaults(func=_run)
-    sw = sub.add_parser("sweep", help="solve a scene for every combination of swept inputs (failed cases are rows)")
+    sw = sub.add_parser("sweep", help="solve a scene for every combination of swept inputs (failed cases are rows)",
+                        epilog=EPILOG, **common)
     sw.add_argument("scene")
     sw.add_argument("--set", action="append", required=True, metavar="KEY=V1,V2,...",
                     help='a dotted scene key and its values, e.g. flow.mean_volume_fraction=0.1,0.3 or '
                          'walls.top.velocity="0.5 m/s","1 m/s" (repeat for more keys)')
     sw.add_argument("--paired", action="store_true", help="take the k-th value of every key together")
     sw.add_argument("--out", help="output directory (default granulex-out/NAME-sweep)")
-    sw.add_argument("--points", type=int, help="grid intervals (overrides solver.points)")
+    sw.add_argument("--points", type=int, help="grid intervals, even, >= 8 (overrides solver.points)")
     sw.set_defaults(func=_sweep)
-    ex = sub.add_parser("examples", help="list bundled examples, or 'copy NAME DIR'")
+    ex = sub.add_parser("examples", help="list the bundled examples, or 'copy NAME DEST' (a directory or a .toml "
+                                         "file)", **common)
     ex.add_argument("action", nargs="?", choices=["copy"])
     ex.add_argument("rest", nargs="*")
+    ex.add_argument("--force", action="store_true", help="replace an existing file")
     ex.set_defaults(func=_examples)
-    show = sub.add_parser("show", help="list registered closures, walls and geometries")
+    show = sub.add_parser("show", help="list what is registered (closures by slot, walls, geometries, models, "
+                                       "effects, strategies, packs), or one item in full", **common)
+    show.add_argument("name", nargs="?", help="a registered name: its family, reference, validity and parameters")
     show.set_defaults(func=_show)
-    verify = sub.add_parser("verify", help="re-derive the wall equations of Chapter 2 and compare them")
+    verify = sub.add_parser("verify", help="re-derive the wall equations of Chapter 2 and compare them", **common)
     verify.add_argument("what", choices=["walls"])
     verify.add_argument("--json", help="also write the report as JSON to this file")
     verify.set_defaults(func=_verify)
-    bench = sub.add_parser("bench", help="work-precision benchmark of the default solver against the baselines")
+    bench = sub.add_parser("bench", help="work-precision benchmark of the default solver against the baselines",
+                           **common)
     bench.add_argument("--quick", action="store_true", help="a reduced sweep (under a minute)")
     bench.add_argument("--startup", action="store_true", help="what starting granulex costs, in fresh processes")
     bench.add_argument("--out", default="bench", help="output directory (default: bench/)")
     bench.set_defaults(func=_bench)
-    fig = sub.add_parser("figure", help=f"draw a thesis figure by number ({', '.join(FIGURES)})")
+    fig = sub.add_parser("figure", help=f"draw a thesis figure by number ({', '.join(FIGURES)})", **common)
     fig.add_argument("number")
-    fig.add_argument("--out", help="PNG path (default figure_<number>.png)")
+    fig.add_argument("--out", help="PNG file or directory (default figure_<number>.png)")
     fig.set_defaults(func=_figure)
     return p
 
 
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    debug = "--debug" in argv
     try:
+        args = build_parser().parse_args(argv)
+        set_quiet(args.quiet)
         return args.func(args)
     except SceneError as err:
         print(f"granulex: invalid scene: {err}", file=sys.stderr)
         return 2
+    except InputError as err:
+        print(f"granulex: {err}", file=sys.stderr)
+        return 2
     except ConvergenceError as err:
         print(f"granulex: solver failed: {err}", file=sys.stderr)
         return 3
-    except GranulexError as err:
-        print(f"granulex: {err}", file=sys.stderr)
-        return 2
+    except BrokenPipeError:  # the reader went away (e.g. | head): nothing more to say
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except KeyboardInterrupt:
+        print("granulex: interrupted", file=sys.stderr)
+        return 130
+    except Exception as err:  # a bug: one line, unless asked for the traceback
+        if debug:
+            raise
+        kind = "" if isinstance(err, GranulexError) else f"{type(err).__name__}: "
+        print(f"granulex: internal error: {kind}{err} (rerun with --debug for the traceback)", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -6,14 +6,16 @@ or checks the equations it shows; the docs gallery (docs/gallery.md) shows them.
 
 from __future__ import annotations
 
-import difflib
 import importlib
 import textwrap
 from pathlib import Path
 
 import numpy as np
 
-from ..core.errors import SceneError
+from ..core.errors import OptionError
+from ..core.tables import suggestion
+from .paths import output_file
+from .progress import steps
 
 def _save(fig, path, title: str, fontsize: int = 9):
     """Title, lay out, write the PNG and release the figure."""
@@ -36,18 +38,18 @@ def figure_3_3(path, points: int = 64):
     from ..io.api import solve
     from ..io.scene import load_scene
 
-    one_d = solve(load_scene("rectilinear_fig3_2"), n=points)
-    two_d = solve(load_scene("cross_section_fig3_2"), n=points)
+    one_d, two_d = (solve(load_scene(name), n=points)
+                    for name in steps(("rectilinear_fig3_2", "cross_section_fig3_2"), "figure 3.3"))
     fig, axes = plt.subplots(1, 2, figsize=(8.4, 3.8), sharey=True)
     for ax, key, label in zip(axes, ("u_over_U", "sqrtT_over_U"), ("$u/U$", "$T^{1/2}/U$")):
-        ax.plot(getattr(two_d, key), two_d.x_over_H, "k-", label="2-D solution averaged over z")
-        ax.plot(getattr(one_d, key), one_d.x_over_H, "r--", label="depth-averaged (3.25)-(3.26)")
+        ax.plot(getattr(two_d, key), two_d.y_over_H, "k-", label="2-D solution averaged over z")
+        ax.plot(getattr(one_d, key), one_d.y_over_H, "r--", label="depth-averaged (3.25)-(3.26)")
         ax.set_xlabel(label)
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("$y/H$")
     axes[0].legend(fontsize=7)
-    du = np.max(np.abs(two_d.u_over_U - np.interp(two_d.x_over_H, one_d.x_over_H, one_d.u_over_U)))
-    dw = np.max(np.abs(two_d.sqrtT_over_U - np.interp(two_d.x_over_H, one_d.x_over_H, one_d.sqrtT_over_U)))
+    du = np.max(np.abs(two_d.u_over_U - np.interp(two_d.y_over_H, one_d.y_over_H, one_d.u_over_U)))
+    dw = np.max(np.abs(two_d.sqrtT_over_U - np.interp(two_d.y_over_H, one_d.y_over_H, one_d.sqrtT_over_U)))
     _save(fig, path, f"Fig. 3.3 conditions: max |Δu/U| = {du:.4f}, max |Δ√T/U| = {dw:.4f}")
 
 
@@ -88,7 +90,7 @@ def gas_figure(path, number: str, points: int = 64):
     what, cases, with_nu = GAS_FIGURES[number]
     fig, axes = plt.subplots(1, 2 if with_nu else 1, figsize=(8.4 if with_nu else 4.8, 3.8), squeeze=False)
     out, failed = {}, []
-    for label, example, St, Re, continuation in cases:
+    for label, example, St, Re, continuation in steps(cases, f"figure {number}", label=lambda case: case[0]):
         scene = load_scene(example)
         if St is not None or Re is not None:
             scene = scene_with_groups(scene, St_prime=St, Re_prime=Re)
@@ -104,9 +106,9 @@ def gas_figure(path, number: str, points: int = 64):
         out[label] = sol
         pb = problem_from_scene(scene)
         Y = pb.part("gas").Y_prime(pb.H)  # Γσ = Uσ/Y'
-        axes[0, 0].plot(2.0 * Y * sol.sqrtT_over_U, sol.x_over_H, label=label)
+        axes[0, 0].plot(2.0 * Y * sol.sqrtT_over_U, sol.y_over_H, label=label)
         if with_nu:
-            axes[0, 1].plot(sol.nu, sol.x_over_H, label=label)
+            axes[0, 1].plot(sol.nu, sol.y_over_H, label=label)
     axes[0, 0].set_xlabel("$2T^{1/2}/(\\Gamma\\sigma)$")
     if with_nu:
         axes[0, 1].set_xlabel("$\\nu$")
@@ -149,7 +151,7 @@ def mixture_figure(path, number: str, points: int = 64):
     example, what = MIXTURE_FIGURES[number]
     d = tomllib.loads(example_text(example))
     sols, failed = {}, []
-    for theory in ("jenkins_mancini", "arnarson_jenkins"):
+    for theory in steps(("jenkins_mancini", "arnarson_jenkins"), f"figure {number}"):
         d["closures"]["mixture_theory"] = theory
         try:
             sols[theory] = solve(Scene.from_dict(d, source=f"example:{example}"), n=points)
@@ -159,7 +161,7 @@ def mixture_figure(path, number: str, points: int = 64):
     style = {"jenkins_mancini": ("-", "exact"), "arnarson_jenkins": ("--", "simplified")}
     for theory, sol in sols.items():
         ls, name = style[theory]
-        y = sol.x_over_H
+        y = sol.y_over_H
         axes[0].plot(sol.profiles["phi_A"], y, "b" + ls, label=f"$\\phi_A$ {name}")
         axes[0].plot(sol.profiles["phi_B"], y, "r" + ls, label=f"$\\phi_B$ {name}")
         axes[1].plot(sol.u_over_U, y, "k" + ls, label=name)
@@ -202,12 +204,12 @@ FIGURES = {
 
 
 def figure(number: str, path=None) -> Path:
-    """Write thesis figure ``number`` as a PNG (default ``figure_<number>.png``)."""
+    """Write thesis figure ``number`` as a PNG: to ``path`` (".png" added to a name without a
+    suffix), into it if it is a directory, or to figure_<number>.png. Returns the file written."""
     if number not in FIGURES:
-        close = difflib.get_close_matches(number, list(FIGURES), n=1)
-        hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise SceneError("figure", number, f"one of {', '.join(FIGURES)}{hint}")
+        raise OptionError("figure", number, f"one of {', '.join(FIGURES)}{suggestion(number, FIGURES, cutoff=0.5)}")
     module, func, _, *kwargs = FIGURES[number]
-    out = Path(path or f"figure_{number.replace('.', '_')}.png")
+    default = f"figure_{number.replace('.', '_')}.png"
+    out = output_file("--out", path, ".png", default) if path is not None else Path(default)
     getattr(importlib.import_module(module), func)(out, **(kwargs[0] if kwargs else {}))
     return out

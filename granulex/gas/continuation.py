@@ -34,7 +34,9 @@ def _route(problem, St_start: float) -> Route:
 
 
 class StokesContinuation(Continuation):
-    """Continuation in the Stokes number from St' = 100 (see the module docstring)."""
+    """Continuation in the Stokes number from St' = 100: the branch connected to St → ∞.
+
+    See the module docstring; as a rescue, from the nearest Stokes number Newton solves."""
 
     name = "stokes"
     first = True

@@ -91,9 +91,11 @@ class _Invalid(Exception):
 
 
 class BinaryMixture1D(FV1DModel):
-    """Residual of the discrete balances of a binary mixture on ``n`` intervals, on the
-    vertex-centred layout (banded complex-step Jacobian, linearisation, packing,
-    interpolation, planes) of :class:`granulex.models.fv1d.FV1DModel`."""
+    """Fully developed 1-D flow of a binary mixture across a channel or the Couette cell, Eqs. (3.36)-(3.55).
+
+    The residual of the discrete balances on ``n`` intervals, on the vertex-centred layout
+    (banded complex-step Jacobian, linearisation, packing, interpolation, planes) of
+    :class:`granulex.models.fv1d.FV1DModel`."""
 
     name = "binary_mixture_1d"
     method = "newton, banded LU, complex-step Jacobian (binary mixture)"

@@ -61,7 +61,9 @@ class CrossSectionState(State):
 
 
 class CrossSectionModel(DiscreteModel):
-    """Residual of the discrete (y, z) balances for a :class:`~granulex.physics.problem.FlowProblem`."""
+    """Fully developed flow in the (y, z) cross section of a channel with side walls, Eqs. (3.18)-(3.23).
+
+    The residual of the discrete (y, z) balances of a :class:`~granulex.physics.problem.FlowProblem`."""
 
     name = "cross_section"
     method = "newton, bordered sparse LU (SuperLU) or ILU-GMRES, complex-step Jacobian"

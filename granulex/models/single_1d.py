@@ -33,7 +33,9 @@ class SingleSpeciesState(FlowState1D):
 
 
 class SingleSpecies1D(FV1DModel):
-    """Residual of the discrete balances of one species for a problem on ``n`` intervals."""
+    """Fully developed 1-D flow of identical spheres across a channel or an annulus, Eqs. (3.25)-(3.35).
+
+    The residual of the discrete balances of one species for a problem on ``n`` intervals."""
 
     name = "fully_developed_1d"
     method = "newton, banded LU, complex-step Jacobian"

@@ -274,11 +274,13 @@ EASY = {"Fr": 0.0, "nu_bar": (0.05, 0.35), "e_eff": 0.9, "H": 10.0}
 
 
 class AutoContinuation(Continuation):
-    """Continuation from an easy version of the problem: no body force (unless it is the only
-    drive), moderate loading, weak dissipation, a narrow gap, and in an annulus walls
-    counter-moving at the scene's relative speed (the common rotation matters there, through
-    the centripetal acceleration). Newton (or pseudo-transient continuation) solves the easy
-    problem from the default guess; :func:`follow` takes it to the scene."""
+    """Continuation from an easier version of the problem, then by arclength through folds.
+
+    The easier problem has no body force (unless it is the only drive), moderate loading,
+    weak dissipation, a narrow gap, and in an annulus walls counter-moving at the scene's
+    relative speed (the common rotation matters there, through the centripetal acceleration).
+    Newton (or pseudo-transient continuation) solves the easy problem from the default guess;
+    :func:`follow` takes it to the scene."""
 
     name = "auto"
     first = False

@@ -26,9 +26,11 @@ def _sort_key(eq: str):
     return (not head.isdigit(), head, int("".join(c for c in tail if c.isdigit()) or 0), eq)
 
 
-def wall_report() -> list[dict]:
+def wall_report(each=iter) -> list[dict]:
+    """Every equation's row, from each report of REPORTS (``each`` wraps their sequence, e.g. to
+    show progress: the derivations take tens of seconds)."""
     rows = []
-    for module, func, source in REPORTS:
+    for module, func, source in each(REPORTS):
         try:
             mod = importlib.import_module(module)
         except ModuleNotFoundError:
