@@ -5,7 +5,11 @@ from __future__ import annotations
 
 
 class GranulexError(Exception):
-    """Base class of every error granulex raises on purpose."""
+    """Base class of every error granulex raises on purpose. Errors pickle with their fields
+    (a sweep's cases travel between processes)."""
+
+    def __reduce__(self):
+        return type(self), getattr(self, "_init_args", self.args)
 
 
 class InputError(GranulexError, ValueError):
@@ -18,6 +22,7 @@ class InputError(GranulexError, ValueError):
         self.value = value
         self.expected = expected
         super().__init__(f"{field} = {_shown(value)}: expected {expected}")
+        self._init_args = (field, value, expected)
 
 
 def _shown(value) -> str:
@@ -46,6 +51,7 @@ class UnknownKeyError(SceneError, KeyError):
         hint = f"did you mean {suggestion!r}? " if suggestion else ""
         SceneError.__init__(self, field, value, f"a known key ({hint}known: {', '.join(self.known)})")
         self.args = (f"{field} = {_shown(value)}: unknown key; {hint}(known: {', '.join(self.known)})",)
+        self._init_args = (field, value, known, suggestion)
 
     def __str__(self):  # KeyError would otherwise quote the message
         return self.args[0]
@@ -72,6 +78,7 @@ class UnknownNameError(SceneError, KeyError):
             hint += f" ({value!r} is {family_of_value})"
         expected = f"one of the registered {group} ({', '.join(self.known)}){hint}"
         SceneError.__init__(self, field, value, expected)
+        self._init_args = (field, value, group, known, suggestions, family_of_value)
 
     def __str__(self):  # KeyError would otherwise quote the message
         return Exception.__str__(self)
@@ -94,6 +101,18 @@ class ConvergenceError(GranulexError, RuntimeError):
         if hint:
             text += f": {hint}"
         super().__init__(text)
+        self._init_args = (message, residual_history, hint, last_iterate)
+
+
+class CaseCrash(GranulexError, RuntimeError):
+    """One case of a sweep ended by something other than a granulex error: a bug raised in
+    the case, or the process solving it died. The sweep goes on; the case is a row with this
+    error, and it is computed again when the sweep is resumed."""
+
+    def __init__(self, message: str, details: str = ""):
+        self.details = details  # the traceback, where there was one
+        super().__init__(message)
+        self._init_args = (message, details)
 
 
 class ClosureValidityWarning(UserWarning):
