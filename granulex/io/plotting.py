@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 
 def plot_solution(sol, path=None):
     """u/U, √T/U and ν across the flow (with the further profiles of the same kind dashed),
@@ -40,6 +42,35 @@ def plot_solution(sol, path=None):
             ax.set_ylabel("$y/H$")
     fig.suptitle(sol.title or "granulex solution", fontsize=10)
     fig.tight_layout()
+    if path is not None:
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+    return fig
+
+
+def plot_cases(solutions, labels, title: str, path=None):
+    """u/U, √T/U and ν of several solutions (a sweep's solved cases) over one another, one
+    colour each, labelled while there are few enough to tell apart. Returns the figure, or
+    writes it as a PNG to ``path`` and closes it."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(10, 3.8))
+    colours = plt.cm.viridis(np.linspace(0, 0.9, max(len(solutions), 1)))
+    for sol, label, colour in zip(solutions, labels, colours):
+        for ax, data in zip(axes, (sol.u_over_U, sol.sqrtT_over_U, sol.nu)):
+            ax.plot(data, sol.y_over_H, color=colour, label=label)
+    for ax, label in zip(axes, ("$u/U$", "$T^{1/2}/U$", r"$\nu$")):
+        ax.set_xlabel(label)
+        ax.set_ylabel("$y/H$")
+        ax.grid(alpha=0.3)
+    labelled = len(solutions) <= 10
+    if labelled:  # below the panels, where it hides no profile
+        fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=min(len(solutions), 3), fontsize=7)
+    fig.suptitle(f"{title} ({len(solutions)} cases, dark to light in case order)", fontsize=10)
+    fig.tight_layout(rect=(0, 0.06 * -(-len(solutions) // 3) if labelled else 0, 1, 1))
     if path is not None:
         fig.savefig(path, dpi=120)
         plt.close(fig)

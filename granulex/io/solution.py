@@ -301,12 +301,15 @@ class Solution:
         written as a PNG to ``path`` if given."""
         return plot_solution(self, path)
 
-    def write(self, out_dir):
+    def write(self, out_dir, plot: bool = True):
+        """profiles.csv, summary.json (and cross_section.csv for a 2-D solution) in ``out_dir``;
+        with ``plot`` also profiles.png."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         self.write_csv(out / "profiles.csv")
         if self.fields_2d:
             self.write_cross_section_csv(out / "cross_section.csv")
         self.write_json(out / "summary.json")
-        self.plot(out / "profiles.png")
+        if plot:
+            self.plot(out / "profiles.png")
         return out
