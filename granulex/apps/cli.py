@@ -15,7 +15,7 @@ import warnings
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
-from ..core.errors import ConvergenceError, GranulexError, InputError, OptionError, SceneError
+from ..core.errors import CaseCrash, ConvergenceError, GranulexError, InputError, OptionError, SceneError
 from ..io.api import positive_tolerance, solve
 from ..io.examples import example_names, example_path, example_summary
 from ..io.scene import intervals, load_scene
@@ -31,6 +31,7 @@ EXIT_CODES = {
     3: "no converged solution (one line with the final residual and the likely cause; for a sweep: a case "
        "failed, and every case is in the written table)",
     4: "a tolerance not met: the solution is written, but the requested rtol was not reached",
+    130: "interrupted (Ctrl-C); a sweep's finished cases are kept: 'granulex sweep --resume DIR' computes the rest",
 }
 EPILOG = "exit codes:\n" + "\n".join(f"  {code}  {what}" for code, what in EXIT_CODES.items())
 
@@ -125,17 +126,32 @@ def _sweep_values(key: str, text: str) -> list:
 
 
 def _sweep(args) -> int:
-    from .sweep import sweep
+    from .sweep import DEFINITION, resume, sweep
 
-    changes = {}
-    for item in args.set:
-        key, sep, text = item.partition("=")
-        if not sep or not key.strip() or not text.strip():
-            raise OptionError("--set", item, "KEY=VALUE1,VALUE2,... (a dotted scene key and the values to sweep)")
-        changes[key.strip()] = _sweep_values(key, text)
-    out = output_directory("--out", args.out or Path("granulex-out") / (Path(str(args.scene)).stem + "-sweep"),
-                           create=False)
-    result = sweep(args.scene, changes, paired=args.paired, n=_points(args))
+    run = dict(executor=args.executor, workers=args.workers, scheduler=args.scheduler)
+    if args.resume is not None:
+        if args.scene is not None or args.set or args.paired or args.points is not None or args.out is not None:
+            raise OptionError("--resume", args.resume, "a checkpoint directory alone (the scene, --set, --paired, "
+                                                       "--points and --out are the checkpoint's own)")
+        out = output_directory("--resume", args.resume, create=False)
+        result = resume(out, **run)
+    else:
+        if args.scene is None or not args.set:
+            raise OptionError("sweep", " ".join(filter(None, [args.scene, *args.set])) or "(nothing)",
+                              "SCENE --set KEY=V1,V2,... (or --resume DIR)")
+        changes = {}
+        for item in args.set:
+            key, sep, text = item.partition("=")
+            if not sep or not key.strip() or not text.strip():
+                raise OptionError("--set", item, "KEY=VALUE1,VALUE2,... (a dotted scene key and the values to sweep)")
+            changes[key.strip()] = _sweep_values(key, text)
+        out = output_directory("--out", args.out or Path("granulex-out") / (Path(str(args.scene)).stem + "-sweep"),
+                               create=False)
+        if (out / DEFINITION).exists():
+            raise OptionError("--out", str(out), f"a directory without a sweep checkpoint (it holds one: finish it "
+                                                 f"with 'granulex sweep --resume {out}', or choose another --out)")
+        solve_options = {"n": _points(args)} if args.points is not None else {}
+        result = sweep(args.scene, changes, paired=args.paired, checkpoint=out, **run, **solve_options)
     table = result.write(out)
     for c in result.cases:
         inputs = ", ".join(f"{k} = {v}" for k, v in c.parameters.items())
@@ -146,6 +162,8 @@ def _sweep(args) -> int:
         else:
             print(f"case {c.index}: {inputs}: {c.status}: {c.error}")
     print(f"{len(result.solved)} of {len(result.cases)} cases solved; wrote {table}")
+    if any(isinstance(c.error, CaseCrash) for c in result.cases):
+        return 1
     return 0 if not result.failed else 3
 
 
@@ -182,6 +200,17 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(self.prog, None, f"{message} (see {self.prog} --help)")
 
 
+def _executor_options(parser) -> None:
+    """--executor, --workers, --scheduler: how the cases of a sweep run (granulex.apps.sweep)."""
+    parser.add_argument("--executor", default="processes",
+                        help="where the cases run: serial (in this process), processes (a local process pool, the "
+                             "default, one worker per core) or dask (a Dask cluster: pip install \"granulex[dask]\")")
+    parser.add_argument("--workers", type=int, help="processes, or LocalCluster workers (default: one per core)")
+    parser.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                        help="a running Dask scheduler to submit the cases to (implies --executor dask; without it "
+                             "--executor dask starts a LocalCluster)")
+
+
 def _package_version() -> str:
     try:
         return version("granulex")
@@ -206,13 +235,17 @@ def build_parser() -> argparse.ArgumentParser:
     run.set_defaults(func=_run)
     sw = sub.add_parser("sweep", help="solve a scene for every combination of swept inputs (failed cases are rows)",
                         epilog=EPILOG, **common)
-    sw.add_argument("scene")
-    sw.add_argument("--set", action="append", required=True, metavar="KEY=V1,V2,...",
+    sw.add_argument("scene", nargs="?")
+    sw.add_argument("--set", action="append", default=[], metavar="KEY=V1,V2,...",
                     help='a dotted scene key and its values, e.g. flow.mean_volume_fraction=0.1,0.3 or '
                          'walls.top.velocity="0.5 m/s","1 m/s" (repeat for more keys)')
     sw.add_argument("--paired", action="store_true", help="take the k-th value of every key together")
-    sw.add_argument("--out", help="output directory (default granulex-out/NAME-sweep)")
+    sw.add_argument("--out", help="output directory (default granulex-out/NAME-sweep); every case is checkpointed "
+                                  "there as it finishes")
     sw.add_argument("--points", type=int, help="grid intervals, even, >= 8 (overrides solver.points)")
+    _executor_options(sw)
+    sw.add_argument("--resume", metavar="DIR", help="finish the interrupted sweep in DIR: only its missing cases "
+                                                    "are computed")
     sw.set_defaults(func=_sweep)
     ex = sub.add_parser("examples", help="list the bundled examples, or 'copy NAME DEST' (a directory or a .toml "
                                          "file)", **common)
@@ -260,8 +293,9 @@ def main(argv=None) -> int:
     except BrokenPipeError:  # the reader went away (e.g. | head): nothing more to say
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
-    except KeyboardInterrupt:
-        print("granulex: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as err:
+        again = f"; finish it with: granulex sweep --resume {err.checkpoint}" if getattr(err, "checkpoint", None) else ""
+        print(f"granulex: interrupted{': ' if str(err) else ''}{err}{again}", file=sys.stderr)
         return 130
     except Exception as err:  # a bug: one line, unless asked for the traceback
         if debug:

@@ -2,30 +2,57 @@
 
 ``sweep("symmetric_couette", {"flow.mean_volume_fraction": [0.1, 0.3, 0.5]})`` returns one
 :class:`Case` per combination, in order. A case that is not a valid scene (a SceneError,
-e.g. ν̄ ≥ ν_c) or that the solver cannot converge (a ConvergenceError, with its residual
-history) is a row of the result like the solved ones: one failure never loses the rest of
-a sweep. Only a sweep in which no case is a valid scene (a misspelt key) is an input
-error, raised once.
+e.g. ν̄ ≥ ν_c), that the solver cannot converge (a ConvergenceError, with its residual
+history) or that crashed (a :class:`~granulex.core.errors.CaseCrash`: a bug, or a worker
+process that died) is a row of the result like the solved ones: one failure never loses the
+rest of a sweep. Only a sweep in which no case solved and every case is bad input (a
+misspelt key, a bad grid size) is an input error, raised once.
 
 Keys are dotted scene keys and values are written as in a scene file ("walls.top.velocity"
 = ["0.5 m/s", "1 m/s"]), so pint checks every value's units where the scene is built.
+
+Cases run through an executor chosen by name: "serial" (in this process), "processes" (a
+local process pool, the default, one worker per core) or "dask" (a Dask distributed cluster:
+the one at ``scheduler``, or a ``LocalCluster`` started for the sweep; the optional extra
+``granulex[dask]``). Scheduling is theirs: granulex only submits cases and collects them as
+they finish.
+
+With ``checkpoint=DIR`` every finished case is saved there as it finishes
+(DIR/checkpoint/case_<k>.pkl, written atomically) beside the sweep's definition
+(DIR/sweep-definition.json); the same sweep started again on DIR, or :func:`resume`, loads
+the finished cases and computes only the missing ones, so an interrupted or killed sweep
+loses no finished case. Crashed cases are not saved: a resumed sweep tries them again.
+Checkpoints are Python pickles: resume only directories granulex wrote.
 """
 
 from __future__ import annotations
 
 import csv
+import functools
 import itertools
 import json
+import logging
+import multiprocessing
+import os
+import pickle
+import traceback
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 import numpy as np
 from attrs import define
 
-from ..core.errors import GranulexError, SceneError
-from ..core.tables import with_changes
+from .. import __version__
+from ..core.errors import CaseCrash, GranulexError, InputError, OptionError, SceneError
+from ..core.tables import suggestion, with_changes
 from ..io.api import solve
+from ..io.plotting import plot_cases
 from ..io.scene import Scene, scene_table
-from .progress import steps
+from .progress import Progress, note, steps
+
+EXECUTORS = ("serial", "processes", "dask")
+DEFINITION = "sweep-definition.json"
 
 
 @define(frozen=True, repr=False)
@@ -126,7 +153,8 @@ class SweepResult:
 
     def write(self, directory, profiles: bool = True) -> Path:
         """sweep.csv (one row per case, failures included), sweep.json (the rows and each
-        failure's residual history) and, with ``profiles``, case_<k>/ for every solved case."""
+        failure's residual history) and, with ``profiles``, case_<k>/ (profiles.csv,
+        summary.json) for every solved case and sweep.png, their profiles over one another."""
         out = Path(directory)
         out.mkdir(parents=True, exist_ok=True)
         rows = self.table()
@@ -139,17 +167,34 @@ class SweepResult:
                "residual_histories": {c.index: list(getattr(c.error, "residual_history", []))
                                       for c in self.failed}}
         (out / "sweep.json").write_text(json.dumps(doc, indent=2, default=str))
-        if profiles:
-            for c in self.solved:
-                c.solution.write(out / f"case_{c.index}")
+        if profiles and self.solved:
+            for c in steps(self.solved, "write", label=lambda c: f"case_{c.index}"):
+                c.solution.write(out / f"case_{c.index}", plot=False)
+            plot_cases([c.solution for c in self.solved], [_inputs(c.parameters) for c in self.solved],
+                       f"{self.source}: sweep over {', '.join(self.keys)}", out / "sweep.png")
         return out / "sweep.csv"
 
 
-def sweep(scene, changes: dict, paired: bool = False, **solve_kwargs) -> SweepResult:
+class SweepInterrupted(KeyboardInterrupt):
+    """A sweep stopped by Ctrl-C; its message says how many cases are saved, ``checkpoint``
+    where (None without one)."""
+
+    def __init__(self, message: str, checkpoint):
+        super().__init__(message)
+        self.checkpoint = checkpoint
+
+
+def sweep(scene, changes: dict, paired: bool = False, *, executor: str = "processes", workers: int | None = None,
+          scheduler: str | None = None, checkpoint=None, **solve_kwargs) -> SweepResult:
     """Solve ``scene`` (a bundled example name, a scene file, or a scene table) for every
     combination of the values in ``changes`` ({dotted key: [values]}); ``paired`` takes the
-    k-th value of every key together instead of all combinations. ``solve_kwargs`` go to
-    :func:`granulex.solve` (e.g. n, rtol)."""
+    k-th value of every key together instead of all combinations.
+
+    ``executor`` "serial", "processes" (default) or "dask"; ``workers`` the number of
+    processes (default: one per core, at most one per case) or of LocalCluster workers;
+    ``scheduler`` the address of a running Dask scheduler ("tcp://HOST:PORT", implies
+    "dask"); ``checkpoint`` a directory that keeps every finished case (see the module notes).
+    ``solve_kwargs`` go to :func:`granulex.solve` (e.g. n, rtol)."""
     if isinstance(scene, dict):
         table, source = scene, "table"
     elif isinstance(scene, Scene):
@@ -157,6 +202,49 @@ def sweep(scene, changes: dict, paired: bool = False, **solve_kwargs) -> SweepRe
                                                 "cannot be varied key by key)")
     else:
         table, source = scene_table(scene)
+    return _sweep(table, source, changes, paired, executor, workers, scheduler, checkpoint, solve_kwargs)
+
+
+def resume(directory, *, executor: str = "processes", workers: int | None = None,
+           scheduler: str | None = None) -> SweepResult:
+    """Finish the sweep checkpointed in ``directory``: its finished cases are loaded, only the
+    missing ones are computed."""
+    path = Path(directory) / DEFINITION
+    if not path.is_file():
+        raise OptionError("checkpoint", str(directory), f"a directory holding a sweep checkpoint ({DEFINITION})")
+    saved = json.loads(path.read_text())["sweep"]
+    return _sweep(saved["table"], saved["source"], saved["changes"], saved["paired"], executor, workers, scheduler,
+                  directory, saved["solve"])
+
+
+def _sweep(table, source, changes, paired, executor, workers, scheduler, checkpoint, solve_kwargs) -> SweepResult:
+    keys, combos = _combinations(changes, paired)
+    executor = "dask" if scheduler is not None and executor == "processes" else executor
+    store = _Checkpoint(checkpoint, dict(source=source, table=table, changes=changes, paired=paired,
+                                         solve=solve_kwargs)) if checkpoint is not None else None
+    cases = store.finished(len(combos)) if store else {}
+    pending = [(k, dict(zip(keys, combo))) for k, combo in enumerate(combos) if k not in cases]
+    run = _executor(executor, workers, scheduler, len(pending))
+    if cases:
+        note(f"resuming {checkpoint}: {len(cases)} of {len(combos)} cases finished, {len(pending)} to compute")
+    solve_case = functools.partial(_solve_case, table, source, solve_kwargs)
+    with Progress(len(combos), "sweep", done=len(cases)) as progress:
+        try:
+            for case in run(solve_case, pending):
+                cases[case.index] = case
+                if store:
+                    store.save(case)
+                progress.advance(f"case {case.index}: {_inputs(case.parameters)}: {case.status}")
+        except KeyboardInterrupt:
+            saved = f"; the {len(cases)} finished are saved in {checkpoint}" if store else ""
+            raise SweepInterrupted(f"{len(cases)} of {len(combos)} cases finished{saved}", checkpoint) from None
+    ordered = tuple(cases[k] for k in range(len(combos)))
+    if all(isinstance(c.error, InputError) for c in ordered):
+        raise ordered[0].error
+    return SweepResult(source, keys, ordered)
+
+
+def _combinations(changes, paired):
     if not changes:
         raise SceneError("changes", changes, "at least one dotted scene key with a list of values")
     keys = tuple(changes)
@@ -166,26 +254,180 @@ def sweep(scene, changes: dict, paired: bool = False, **solve_kwargs) -> SweepRe
         if not isinstance(v, (list, tuple)) or not v:
             raise SceneError(key, v, "a non-empty list of values to sweep")
         values.append(list(v))
-    if paired:
-        if len({len(v) for v in values}) != 1:
-            raise SceneError(keys[-1], values[-1], f"as many values as {keys[0]} ({len(values[0])}) for a paired sweep")
-        combos = list(zip(*values))
-    else:
-        combos = list(itertools.product(*values))
-    cases, first_scene_error = [], None
-    label = lambda kc: ", ".join(f"{key} = {value}" for key, value in zip(keys, kc[1]))  # noqa: E731
-    for k, combo in steps(list(enumerate(combos)), "sweep", label=label):
-        parameters = dict(zip(keys, combo))
-        try:
-            built = Scene.from_dict(with_changes(table, parameters), source=f"{source} case {k}")
-            sol = solve(built, **solve_kwargs)
-        except SceneError as err:
-            first_scene_error = first_scene_error or err
-            cases.append(Case(k, parameters, error=err))
-        except GranulexError as err:  # ConvergenceError and the solver's other typed errors
-            cases.append(Case(k, parameters, error=err))
+    if not paired:
+        return keys, list(itertools.product(*values))
+    if len({len(v) for v in values}) != 1:
+        raise SceneError(keys[-1], values[-1], f"as many values as {keys[0]} ({len(values[0])}) for a paired sweep")
+    return keys, list(zip(*values))
+
+
+def _inputs(parameters: dict) -> str:
+    return ", ".join(f"{key} = {value}" for key, value in parameters.items())
+
+
+def _solve_case(table, source, solve_kwargs, index, parameters) -> Case:
+    """One case, wherever it runs: every way it can end is a Case."""
+    try:
+        built = Scene.from_dict(with_changes(table, parameters), source=f"{source} case {index}")
+        return Case(index, parameters, solution=solve(built, **solve_kwargs))
+    except GranulexError as err:  # bad input, no convergence: a result of the case
+        return Case(index, parameters, error=err)
+    except Exception as err:  # a bug shows in this case's row; the other cases go on
+        return Case(index, parameters, error=_crash(err, "raised"))
+
+
+def _crash(err: BaseException, how: str) -> CaseCrash:
+    return CaseCrash(f"the case {how} {type(err).__name__}: {err}",
+                     "".join(traceback.format_exception(type(err), err, err.__traceback__)))
+
+
+# ------------------------------------------------------------------ executors
+def _executor(name, workers, scheduler, n_pending):
+    """The function running the pending cases with the named executor, checked now (before
+    any case runs): ``run(solve_case, pending)`` yields each Case as it finishes."""
+    if name not in EXECUTORS:
+        raise OptionError("executor", name, f"one of {', '.join(EXECUTORS)}{suggestion(name, EXECUTORS)}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer))
+                                or workers < 1):
+        raise OptionError("workers", workers, "a whole number of workers >= 1")
+    if scheduler is not None and name != "dask":
+        raise OptionError("scheduler", scheduler, f"no scheduler with executor = {name!r} (a scheduler is Dask's)")
+    if scheduler is not None and workers is not None:
+        raise OptionError("workers", workers, "no worker count with a scheduler (its cluster has its workers)")
+    count = max(1, min(workers or _cores(), n_pending))
+    if name == "serial" or (name == "processes" and count == 1):
+        return _run_serial
+    if name == "processes":
+        return functools.partial(_run_processes, count)
+    try:
+        import distributed
+    except ImportError:
+        raise OptionError("executor", "dask", 'Dask installed: pip install "granulex[dask]"') from None
+    return functools.partial(_run_dask, distributed, scheduler, workers or _cores())
+
+
+def _cores() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+def _run_serial(solve_case, pending):
+    for index, parameters in pending:
+        yield solve_case(index, parameters)
+
+
+def _run_processes(workers, solve_case, pending):
+    """The cases on a pool of ``workers`` processes. A worker that dies (killed, out of memory)
+    breaks the pool and loses the cases it was running and queuing; those are run again, each
+    alone in a process of its own, so that only a case that itself kills its process is a crash."""
+    lost = []
+    for case, args in _pooled(workers, solve_case, pending):
+        if case is None:
+            lost.append(args)
         else:
-            cases.append(Case(k, parameters, solution=sol))
-    if all(isinstance(c.error, SceneError) for c in cases):
-        raise first_scene_error
-    return SweepResult(source, keys, tuple(cases))
+            yield case
+    for index, parameters in lost:
+        for case, _ in _pooled(1, solve_case, [(index, parameters)]):
+            yield case or Case(index, parameters, error=CaseCrash("the process solving the case died"))
+
+
+def _pooled(workers, solve_case, pending):
+    """(Case, args) as each finishes on a fresh pool, (None, args) for a case its broken pool lost."""
+    # fork, where there is one, so that workers see what this session registered at run time
+    methods = multiprocessing.get_all_start_methods()
+    pool = ProcessPoolExecutor(max_workers=workers,
+                               mp_context=multiprocessing.get_context("fork" if "fork" in methods else None))
+    try:
+        futures = {pool.submit(solve_case, *args): args for args in pending}
+        for future in as_completed(futures):
+            try:
+                yield future.result(), futures[future]
+            except BrokenProcessPool:
+                yield None, futures[future]
+            except Exception as err:  # the case's result could not come back (e.g. it does not pickle)
+                yield Case(*futures[future], error=_crash(err, "was lost:")), futures[future]
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _run_dask(distributed, scheduler, workers, solve_case, pending):
+    if scheduler is None:
+        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                           dashboard_address=None, silence_logs=logging.ERROR)
+    else:
+        cluster = None
+    try:
+        client = distributed.Client(scheduler or cluster, timeout="20s")
+    except OSError as err:
+        raise OptionError("scheduler", scheduler, f"the address of a running Dask scheduler ({err})") from None
+    try:
+        futures = {client.submit(solve_case, index, parameters, pure=False): (index, parameters)
+                   for index, parameters in pending}
+        for future in distributed.as_completed(futures):  # Dask itself reruns the cases of a worker that died
+            try:
+                yield future.result()
+            except Exception as err:  # KilledWorker: the case killed every worker it was given to
+                yield Case(*futures[future], error=_crash(err, "was lost:"))
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+# ------------------------------------------------------------------ checkpoint
+class _Checkpoint:
+    """A directory keeping a sweep's finished cases: its definition (refusing a different sweep
+    or another granulex version) and one pickle per finished case."""
+
+    def __init__(self, directory, definition: dict):
+        self.directory = Path(directory)
+        if self.directory.exists() and not self.directory.is_dir():
+            raise OptionError("checkpoint", str(directory), "a directory (it is a file)")
+        try:
+            self.text = json.dumps({"granulex": __version__, "sweep": definition}, indent=2, default=_plain)
+        except TypeError as err:
+            raise OptionError("checkpoint", str(directory), f"a sweep of scene-file values to checkpoint ({err})") \
+                from None
+        path = self.directory / DEFINITION
+        self.defined = path.is_file()  # written with the first finished case
+        if self.defined:
+            saved, now = json.loads(path.read_text()), json.loads(self.text)
+            if saved.get("granulex") != __version__:
+                raise OptionError("checkpoint", str(directory), f"a checkpoint of granulex {__version__} (it was "
+                                                                f"written by granulex {saved.get('granulex')})")
+            differ = [k for k in now["sweep"] if saved["sweep"].get(k) != now["sweep"][k]]
+            if differ:
+                raise OptionError("checkpoint", str(directory), "a directory holding this sweep's checkpoint (it "
+                                                                f"holds a sweep that differs in {', '.join(differ)})")
+
+    def finished(self, n_cases: int) -> dict:
+        cases = {}
+        for k in range(n_cases):
+            path = self.directory / "checkpoint" / f"case_{k}.pkl"
+            if path.is_file():
+                try:
+                    cases[k] = pickle.loads(path.read_bytes())
+                except Exception:  # unreadable (a disk that filled up): computed again
+                    note(f"{path} is unreadable: case {k} will be computed again")
+        return cases
+
+    def save(self, case: Case) -> None:
+        if isinstance(case.error, CaseCrash):
+            return
+        folder = self.directory / "checkpoint"
+        if not self.defined:
+            folder.mkdir(parents=True, exist_ok=True)
+            (self.directory / DEFINITION).write_text(self.text)
+            self.defined = True
+        path = folder / f"case_{case.index}.pkl"
+        partial = path.with_suffix(".part")
+        partial.write_bytes(pickle.dumps(case))
+        os.replace(partial, path)  # atomic: a killed sweep leaves whole cases only
+
+
+def _plain(value):
+    """numpy numbers and arrays (np.linspace sweeps) as the JSON numbers and lists they are."""
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"{value!r} is not a scene-file value")

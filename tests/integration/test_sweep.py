@@ -23,7 +23,7 @@ def test_a_sweep_keeps_every_case_and_each_solution_meets_its_inputs(tmp_path):
     rows = list(csv.DictReader(open(table)))
     assert [r["status"] for r in rows] == ["solved", "solved", "SceneError"]
     assert "expected a mean volume fraction" in rows[2]["message"]
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["case_0", "case_1", "sweep.csv", "sweep.json"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["case_0", "case_1", "sweep.csv", "sweep.json", "sweep.png"]
 
 
 def test_a_case_the_solver_cannot_converge_is_a_row_with_its_residual_history(tmp_path):
