@@ -1,12 +1,21 @@
 """The gas effects of Chapter 4, registered in ``granulex.effects``.
 
-Rectilinear flow between bumpy walls, planar metric (the gas part rejects an annulus): the
-1-D flow (4.18)-(4.20) and, with side walls, its depth-averaged integral form (4.38)-(4.41)
-with the side-wall gas gradient model (4.43)-(4.50); and the 2-D cross section (4.30)-(4.37),
-whose flux terms are assembled in granulex.gas.cross_section. In units of σ, U and ρ_s:
-µ̃ = µ_g/(ρ_s σ U) = 1/(18 St H), ρ̃ = ρ_g/ρ_s, w = √T, and the gas velocity u_g is the field
-"u_g" of :class:`GasMomentum`. The formulas of Drag, ViscousDissipation,
-RelativeMotionProduction and GasPressureGradient are pointwise, the same in both models.
+Flow between bumpy walls: the 1-D flow (4.18)-(4.20) and, with side walls, its
+depth-averaged integral form (4.38)-(4.41) with the side-wall gas gradient model
+(4.43)-(4.50); and the 2-D cross section (4.30)-(4.37), whose flux terms are assembled in
+granulex.gas.cross_section. In units of σ, U and ρ_s: µ̃ = µ_g/(ρ_s σ U) = 1/(18 St H),
+ρ̃ = ρ_g/ρ_s, w = √T, and the gas velocity u_g is the field "u_g" of :class:`GasMomentum`.
+The formulas of Drag, ViscousDissipation, RelativeMotionProduction and GasPressureGradient
+are pointwise, the same in both models.
+
+In the axisymmetric Couette annulus (1-D model), the same equations in the cylindrical
+coordinates of (3.31)-(3.35), y → r and x → θ: the gas shear rate is r d(u_g/r)/dr as the
+solid's, the gas momentum balance is the torque balance
+(1/r²) d/dr[r²(1 − ν)R_µ µ_g r d(u_g/r)/dr] − β(u_g − u_s) − (1 − ν)(1/r)∂P_g/∂θ = 0, a
+constant ∂P_g/∂θ (gas injected at a distributor) gives R_τ at the mean radius and falls as
+R̄/r across the gap, and the gas's centripetal pressure dP_g/dr = ρ_g u_g²/r buoys the grains
+in (3.31) (:class:`GasCentripetalPressure`). The model's r² and r weights of the solid's
+torque and energy balances apply to the gas terms as to the dry ones.
 """
 
 from __future__ import annotations
@@ -42,7 +51,8 @@ def _gas(s):
         R_mu = gas.suspension_viscosity.R_mu(s.nu)
         nu_f = 0.5 * (s.nu[..., 1:] + s.nu[..., :-1])
         R_mu_f = 0.5 * (R_mu[..., 1:] + R_mu[..., :-1])
-        mixture = R_mu_f * gas.mu_g(pb.H) * np.diff(s.fields["u_g"]) / s.model.h
+        m = s.model  # the gas shear rate r d(u_g/r)/dr at the faces (du_g/dy in a channel, where r = 1)
+        mixture = R_mu_f * gas.mu_g(pb.H) * m.rf * np.diff(s.fields["u_g"] / m.r) / m.h
         return SimpleNamespace(R_mu=R_mu, nu_f=nu_f, mixture=mixture, gas_flux=(1.0 - nu_f) * mixture,
                                side=_side_wall_gas_gradient(s, R_mu) if pb.W is not None else None)
 
@@ -79,12 +89,14 @@ def gas_wall_stress(s):
     The gas velocity is imposed at the walls (Dirichlet rows), so the stress there is the
     reaction that balances the wall half cells: T_g(0) = F_½ + V₀ S₀ and
     T_g(H) = F_{n−½} − V_n S_n, with F the face fluxes and S the gas sources (drag, pressure
-    gradient). With it the gas momentum telescopes exactly, walls included.
+    gradient); in the annulus the same balance of torques, r²F and r²S. With it the gas
+    momentum telescopes exactly, walls included.
     """
-    g = _gas(s)
+    g, m = _gas(s), s.model
     S = s.extra_sources["u_g"]
-    V = s.model.volume
-    return g.gas_flux[..., 0] + V[0] * S[..., 0], g.gas_flux[..., -1] - V[-1] * S[..., -1]
+    V, r2, rf2 = m.volume, m.r**2, m.rf**2
+    return ((rf2[0] * g.gas_flux[..., 0] + V[0] * r2[0] * S[..., 0]) / r2[0],
+            (rf2[-1] * g.gas_flux[..., -1] - V[-1] * r2[-1] * S[..., -1]) / r2[-1])
 
 
 def _gas_on_solid_at_walls(s):
@@ -140,9 +152,9 @@ class GasMomentum(GasEffect):
     def equation(self, s, field, sources):
         if _in_2d(s):
             return two_d.assembly(s).R_g
-        pb = s.problem
-        V = s.model.volume
-        interior = np.diff(_gas(s).gas_flux) + V[1:-1] * sources[..., 1:-1]
+        pb, m = s.problem, s.model
+        r2 = m.r**2  # torques in the annulus; ones in a channel
+        interior = (np.diff(m.rf**2 * _gas(s).gas_flux) + (m.volume * r2)[1:-1] * sources[..., 1:-1]) / r2[1:-1]
         # scaled by µ̃, so that they do not vanish with the gas viscosity (St → ∞)
         u_g = s.fields["u_g"]
         return np.concatenate([(u_g[..., 0] - pb.wall_speeds[0])[..., None], interior / pb.part("gas").mu_g(pb.H),
@@ -325,10 +337,12 @@ class GasViscousStress(GasEffect):
 
 class GasPressureGradient(GasEffect):
     """A streamwise gas pressure gradient: −ν dP_g/dx on the solid (4.18), −(1 − ν) dP_g/dx on the
-    gas (4.19); dimensionless (dP_g/dx) σ/(ρ_s U²) = −R_τ/(H/σ)²."""
+    gas (4.19); dimensionless (dP_g/dx) σ/(ρ_s U²) = −R_τ/(H/σ)². In the annulus the gradient
+    is (1/r)∂P_g/∂θ with ∂P_g/∂θ uniform across the gap, R_τ its value at the mean radius R̄
+    (as R_τ = ΔP_g/(πR)/(ρ_s σ (U/H)²) of Appendix E.2): it falls as R̄/r."""
 
     name = "gas_pressure_gradient"
-    reference = "Eqs. (4.2), (4.13), (4.18)-(4.19)"
+    reference = "Eqs. (4.2), (4.13), (4.18)-(4.19); annulus: Appendix E.2"
     order = 150
     requires = ("gas_momentum",)
 
@@ -336,8 +350,34 @@ class GasPressureGradient(GasEffect):
     def applies(cls, problem):
         return "gas" in problem.parts and problem.part("gas").R_tau != 0.0
 
+    @staticmethod
+    def gradient(s):
+        pb = s.problem
+        dpg_dx = pb.part("gas").dpg_dx(pb.H)
+        return dpg_dx * pb.R_bar / s.r if pb.metric == "cylindrical" else dpg_dx
+
     def momentum(self, s):
-        return -s.nu * s.problem.part("gas").dpg_dx(s.problem.H)
+        return -s.nu * self.gradient(s)
 
     def extra_sources(self, s):
-        return {"u_g": -(1.0 - s.nu) * s.problem.part("gas").dpg_dx(s.problem.H)}
+        return {"u_g": -(1.0 - s.nu) * self.gradient(s)}
+
+
+class GasCentripetalPressure(GasEffect):
+    """The gas's centripetal pressure in an annulus, dP_g/dr = ρ_g u_g²/r (the gas's radial
+    balance, as (3.31) is the grains'), buoys the grains: −ν dP_g/dr in their radial balance,
+    dP/dr = ν(ρ_s u² − ρ_g u_g²)/r, with (4.13)'s −ν∇P_g. (In a channel without gravity the
+    transverse gas pressure is uniform.)"""
+
+    name = "gas_centripetal_pressure"
+    reference = "Eqs. (3.31), (4.13)"
+    order = 160
+    requires = ("gas_momentum",)
+    supports = ("fully_developed_1d",)
+
+    @classmethod
+    def applies(cls, problem):
+        return "gas" in problem.parts and problem.metric == "cylindrical"
+
+    def pressure_gradient(self, s):
+        return -s.nu * s.problem.part("gas").rho_g * s.fields["u_g"] ** 2 / s.r

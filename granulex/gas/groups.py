@@ -80,17 +80,13 @@ def groups_from_scene(scene, base) -> GasGroups:
     part, p = scene.part("gas"), scene.reference_phase
     gas = part.gas
     sigma = p.diameter
-    if base.metric != "planar":
-        raise SceneError("gas", "[gas]", "a rectilinear channel: the gas effects (gas_momentum, drag, ...) implement "
-                                         "the rectilinear flows (4.18)-(4.23) and, with side walls, (4.30)-(4.50), "
-                                         "not an annulus")
     U = base.scales["U_m_per_s"]
     H_m = base.H * sigma
     St = p.density * sigma**2 * U / (18.0 * gas.viscosity * H_m)
     Re = gas.density * sigma**2 * U / (4.0 * gas.viscosity * H_m)
     R_tau = 0.0 - part.pressure_gradient / (p.density * sigma * (U / H_m) ** 2)  # no −0.0
-    eps_m = None
-    if gas.pressure is not None:
+    eps_m = part.lubrication_cutoff  # an explicit ε_m, or (4.4) from the mean free path
+    if eps_m is None and gas.pressure is not None:
         eps_m = gas.lubrication_cutoff(sigma)
         if not eps_m < 1.0:
             raise SceneError("gas.pressure", gas.pressure,

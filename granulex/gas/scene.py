@@ -11,20 +11,27 @@ from ..io.convert import problem_from_scene
 from ..physics.pack import ScenePart
 from .phase import GAS_KEYS, GasPhase
 
-SCENE_KEYS = GAS_KEYS + ("pressure_gradient",)
+SCENE_KEYS = GAS_KEYS + ("pressure_gradient", "lubrication_cutoff")
 
 
 @define(frozen=True)
 class GasScene(ScenePart):
-    """The interstitial gas of a scene and the streamwise gas pressure gradient dP_g/dx [Pa/m]."""
+    """The interstitial gas of a scene, the streamwise gas pressure gradient dP_g/dx [Pa/m]
+    and, when given, the lubrication cut-off ε_m that replaces 9.76 λ_g/σ of (4.4)."""
 
     gas: GasPhase
     pressure_gradient: float = 0.0
+    lubrication_cutoff: float | None = None
 
 
 def gas_from_table(t) -> GasScene:
-    """The [gas] table: the gas state (:meth:`GasPhase.from_table`) and dP_g/dx [Pa/m]."""
+    """The [gas] table: the gas state (:meth:`GasPhase.from_table`), dP_g/dx [Pa/m] and an
+    explicit ε_m (``lubrication_cutoff``, a number in (0, 1))."""
     check_keys(t, SCENE_KEYS, "gas")
+    eps_m = t.get("lubrication_cutoff")
+    if eps_m is not None:
+        eps_m = units.number("gas.lubrication_cutoff", eps_m, low=0, low_open=True, high=1, high_open=True,
+                             what="a lubrication cut-off ε_m (the gap of (4.4) in units of σ)")
     dpg_dx = 0.0
     if "pressure_gradient" in t:
         try:
@@ -35,8 +42,9 @@ def gas_from_table(t) -> GasScene:
                              "a streamwise gas pressure gradient dP_g/dx with its unit (e.g. '-50 Pa/m')") from None
         if dpg_dx != dpg_dx or abs(dpg_dx) == float("inf"):
             raise SceneError("gas.pressure_gradient", t["pressure_gradient"], "a finite pressure gradient")
-    gas = GasPhase.from_table({k: v for k, v in t.items() if k != "pressure_gradient"}, "gas")
-    return GasScene(gas, dpg_dx)
+    gas = GasPhase.from_table({k: v for k, v in t.items() if k not in ("pressure_gradient", "lubrication_cutoff")},
+                              "gas")
+    return GasScene(gas, dpg_dx, eps_m)
 
 
 def scene_with_groups(scene, St_prime: float | None = None, Re_prime: float | None = None):

@@ -34,6 +34,10 @@ EXPECTED_EFFECTS = {
                     "gas_viscous_stress"},
     "gas_fig4_13": {"collisional_transport", "inelastic_dissipation", "side_walls", "gas_momentum", "drag",
                     "viscous_dissipation", "relative_motion_production", "gas_viscous_stress", "gas_pressure_gradient"},
+    # the microgravity cell of Appendix E: gas and grains in an annulus with side walls
+    "gas_cell_appendix_e": {"collisional_transport", "inelastic_dissipation", "side_walls", "curvature",
+                            "gas_momentum", "drag", "viscous_dissipation", "relative_motion_production",
+                            "gas_viscous_stress", "gas_centripetal_pressure"},
 }
 
 

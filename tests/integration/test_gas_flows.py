@@ -310,9 +310,6 @@ def test_incompatible_effect_choices_are_rejected():
     d["effects"] = {"exclude": ["gas_pressure_gradient"]}  # the scene has no pressure gradient
     with pytest.raises(SceneError, match="not present"):
         problem_from_scene(scene_from(d))
-    with pytest.raises(SceneError, match="gas_momentum") as err:  # annulus (side walls: tests/integration/test_gas_side_walls.py)
-        problem_from_scene(scene_from(with_gas("couette_fig3_5")))
-    assert err.value.field == "gas"
 
 
 def test_volume_fractions_outside_the_correlations_are_reported():
