@@ -137,9 +137,14 @@ SLOW_CASES = ["--set", "flow.mean_volume_fraction=0.10,0.15,0.20,0.25,0.30,0.35,
               "--executor", "serial"]
 
 
+def _default_sigint():  # a background shell may start us with SIGINT ignored; Ctrl-C must reach the sweep
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(out):
     return subprocess.Popen([sys.executable, "-m", "granulex", "sweep", "symmetric_couette", *SLOW_CASES,
-                             "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                             "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_default_sigint)
 
 
 def _wait_for_cases(out, k, proc, timeout=120):
