@@ -48,9 +48,10 @@ SQRT_PI = math.sqrt(math.pi)
 LARGE_RE_T = 1e8  # where the slope dR_diss/dRe_T of a closure is read for the St → ∞ limit
 
 
-def _closure(obj, family: str):
+def closure(obj, family: str):
     """A closure instance: given, or resolved by registry name within its family (default:
-    the family's default, the thesis's)."""
+    the family's default, the thesis's). Any family of the dry flow or of the gas pack
+    (also used by the design criteria of granulex.apps.design)."""
     base, default = {**closures.FAMILIES, **FAMILIES}[family]
     if obj is None:
         obj = default
@@ -60,8 +61,8 @@ def _closure(obj, family: str):
 
 
 def _coefficients(nu, e_eff, radial_distribution, transport):
-    rd = _closure(radial_distribution, "radial_distribution")
-    tr = _closure(transport, "transport")
+    rd = closure(radial_distribution, "radial_distribution")
+    tr = closure(transport, "transport")
     G = float(rd.G(nu))
     eta = float(tr.viscosity(nu, G))  # η/(ρ_s σ T^½) = 8/(5√π) ν G J for Jenkins–Richman
     diss = float(tr.dissipation(nu, G, e_eff))  # γσ/(ρ_s T^{3/2}) = 24/√π (1 − e) ν G
@@ -86,7 +87,7 @@ def fluctuation_velocity(nu, St, *, density_ratio=None, Re=None, e_eff=1.0, eps_
     branch of (4.7). Returns inf when nothing dissipates (e_eff = 1 and St = inf).
     """
     G, eta, diss = _coefficients(nu, e_eff, radial_distribution, transport)
-    vd = _closure(viscous_dissipation, "viscous_dissipation")
+    vd = closure(viscous_dissipation, "viscous_dissipation")
     if not np.isfinite(St):
         return large_stokes_limit(nu, density_ratio=0.0 if density_ratio is None else density_ratio, e_eff=e_eff,
                                   eps_m=eps_m, radial_distribution=radial_distribution, transport=transport,
@@ -111,7 +112,7 @@ def large_stokes_limit(nu, *, density_ratio=0.0, e_eff=1.0, eps_m=0.01, radial_d
     note on its printed factor): √(8GJ/(5√π) / [24(1 − e_eff)G/√π + 54 K ρ_g/ρ_s]), K the slope of
     R_diss at large Re_T (the large-Re_T branch K_l of Eq. 4.7). ε_m drops out."""
     G, eta, diss = _coefficients(nu, e_eff, radial_distribution, transport)
-    vd = _closure(viscous_dissipation, "viscous_dissipation")
+    vd = closure(viscous_dissipation, "viscous_dissipation")
     K = float(np.real(vd.R_diss(nu, G, eps_m, 2 * LARGE_RE_T) - vd.R_diss(nu, G, eps_m, LARGE_RE_T))) / LARGE_RE_T
     sink = diss + 54.0 * nu * K * density_ratio
     return math.sqrt(eta / sink) if sink > 0 else math.inf
@@ -127,7 +128,7 @@ def small_stokes_limit(nu, St, *, eps_m, radial_distribution=None, transport=Non
                        viscous_dissipation=None) -> float:
     """T^½/(Γσ) = 8 G J St/(15√π R_diss,0), Eq. (7.6): viscous dissipation at Re_T → 0 alone."""
     G, eta, _ = _coefficients(nu, 1.0, radial_distribution, transport)
-    vd = _closure(viscous_dissipation, "viscous_dissipation")
+    vd = closure(viscous_dissipation, "viscous_dissipation")
     return eta * St / (3.0 * nu * float(np.real(vd.R_diss(nu, G, eps_m, 0.0))))
 
 
@@ -135,9 +136,9 @@ def viscous_effective_restitution(nu, density_ratio, *, eps_m=0.01, radial_distr
                                   viscous_dissipation=None) -> float:
     """e_eff,vis = 1 − (9√π/4)(K/G) ρ_g/ρ_s, Eq. (4.29): the restitution whose collisional
     dissipation equals the inertial part 54 µ_g T ν K Re_T/σ² of the viscous dissipation."""
-    rd = _closure(radial_distribution, "radial_distribution")
-    tr = _closure(transport, "transport")
-    vd = _closure(viscous_dissipation, "viscous_dissipation")
+    rd = closure(radial_distribution, "radial_distribution")
+    tr = closure(transport, "transport")
+    vd = closure(viscous_dissipation, "viscous_dissipation")
     G = float(rd.G(nu))
     K = float(np.real(vd.R_diss(nu, G, eps_m, 2 * LARGE_RE_T) - vd.R_diss(nu, G, eps_m, LARGE_RE_T))) / LARGE_RE_T
     per_unit_1_minus_e = float(tr.dissipation(nu, G, 0.0))  # 24/√π ν G for Jenkins–Richman
