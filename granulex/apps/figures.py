@@ -198,6 +198,10 @@ FIGURES = {
     "4.10": (_APP, "gas_figure", "gas-particle flow: effect of the mean volume fraction",
              {"number": "4.10"}),
     "4.11": (_APP, "gas_figure", "gas-particle flow: effect of the channel width", {"number": "4.11"}),
+    "7.1": ("granulex.apps.design.figures", "figure_7_1", "simple shear in a gas: T^½/(Γσ) against St (7.4)-(7.6)"),
+    "7.3": ("granulex.apps.design.figures", "figure_7_3", "relaxation time to a steady state (7.24)"),
+    "7.4": ("granulex.apps.design.figures", "figure_7_4", "residual acceleration: c(ν) of (7.37)-(7.38)"),
+    "7.5": ("granulex.apps.design.figures", "figure_7_5", "accuracy of the gas flow rate (7.49)-(7.50)"),
     "B.1": ("granulex.symbolic.flat_figures", "figure_B_1", "flat walls, Appendix B"),
     "B.2": ("granulex.symbolic.flat_figures", "figure_B_2", "flat walls, Appendix B"),
 }
