@@ -104,11 +104,11 @@ def test_reynolds_numbers_7_3_and_7_13():
 
 
 # ------------------------------------------------------------------ (7.7)
-def test_drag_balance_is_the_gas_momentum_of_4_2_and_stokes_drag_when_dilute_7_7():
+def test_drag_balance_is_the_gas_momentum_4_13_and_stokes_drag_when_dilute_7_7():
     nu, u_s, u_g = 0.3, 0.01, 0.05
     dPdx = C.drag_pressure_gradient(nu, "1 cm/s", "5 cm/s", diameter="2 mm", gas=AIR).to("Pa/m").magnitude
     R_drag = float(cg.KochSanganiCarman().R_drag(nu))
-    # (4.2) for the gas in a uniform flow: (1 − ν) dP_g/dx = β (u_s − u_g)
+    # (4.13) for the gas in a uniform flow: (1 − ν) dP_g/dx = β (u_s − u_g)
     beta = gf.drag_coefficient(AIR.viscosity, nu, SIGMA, R_drag)
     assert (1 - nu) * dPdx == pytest.approx(beta * (u_s - u_g), rel=1e-12)
     # dilute: n Stokes drags 3πµσ(u_s − u_g) per unit volume

@@ -91,10 +91,8 @@ def _si(field_name: str, value, dimension: str, *, sign: str = "positive"):
     what, si, example = _DIMENSIONS[dimension]
     article = {"positive": "a positive ", "nonnegative": "a non-negative ", "any": "a "}[sign]
     expected = f"{article}{what} with its unit (e.g. {example}), or a number in SI units ({si})"
-    if value is None or isinstance(value, (bool, str)) and not str(value).strip():
+    if value is None or isinstance(value, bool):
         raise SceneError(field_name, MISSING if value is None else value, expected)
-    if isinstance(value, bool):
-        raise SceneError(field_name, value, expected)
     if isinstance(value, (numbers.Real, np.ndarray, list, tuple)):
         try:
             x = np.asarray(value, dtype=float)
@@ -194,7 +192,7 @@ def wall_speed_for_stokes_number(St, *, gap, diameter, particle_density, gas):
 def drag_pressure_gradient(volume_fraction, solid_velocity, gas_velocity, *, diameter, gas, drag=None):
     """dP_g/dx = 18 (µ_g/σ²) ν(1 − ν) R_drag(ν) (u_s − u_g), Eq. (7.7) [Pa/m].
 
-    The gas-phase momentum balance of (4.2) in a uniform flow, (1 − ν) dP_g/dx = β (u_s − u_g)
+    The gas-phase momentum balance (4.13) in a uniform flow, (1 − ν) dP_g/dx = β (u_s − u_g)
     with β = 18 µ_g ν(1 − ν)² R_drag/σ²: the gas carries its share (1 − ν) of the gradient.
     ``drag`` names the drag closure (default: the thesis's, Eqs. 4.10-4.11).
     """
