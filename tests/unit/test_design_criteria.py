@@ -328,6 +328,8 @@ def test_margin_and_pass_at_and_around_the_limit():
     assert above.margin == pytest.approx(0.5) and above.passed
     assert C.Criterion("x", "(0)", "v < l", 3.0, 2.0, "<").margin == pytest.approx(-0.5)
     assert "FAILS" in str(C.Criterion("x", "(0)", "v < l", 3.0, 2.0, "<"))
+    zero = C.Criterion("x", "(0)", "v ≥ 0", 1e-9, 0.0, ">=")
+    assert zero.margin == math.inf and zero.passed and C.Criterion("x", "(0)", "v ≥ 0", 0.0, 0.0, ">=").passed
     with pytest.raises(SceneError, match="relation"):
         C.Criterion("x", "(0)", "", 1.0, 1.0, "=")
 

@@ -501,7 +501,7 @@ def gas_flow_rate(mean_volume_fraction, mean_solid_velocity, R_tau_St, *, gap_ov
 
 
 def flow_rate_sensitivity(mean_volume_fraction, R_tau_St, *, eps_drag=DRAG_CHANGE, C_Q=None, R_drag=None, drag=None):
-    """|ΔQ*_g/Q*_g| ≈ ε_drag R_τSt/[C_Q ν̄(1 − ν̄) R_drag + R_τSt], Eq. (7.49): the relative change
+    """The size of ΔQ*_g/Q*_g ≈ ε_drag R_τSt/[C_Q ν̄(1 − ν̄) R_drag + R_τSt], Eq. (7.49): the relative change
     of the gas flow rate that a relative change ε_drag of R_drag causes, to first order in
     ε_drag. C_Q defaults to the fit (7.50); C_Q = ū*_s H/σ gives (7.48)."""
     nu = _volume_fraction("mean_volume_fraction", mean_volume_fraction)
@@ -550,6 +550,8 @@ class Criterion:
         """How far the value lies inside its limit, relative to the limit: > 0 passes, < 0 fails
         (e.g. 0.25: the value could grow by 25% of the limit, or shrink, before failing)."""
         distance = self.limit - self.value if self.relation.startswith("<") else self.value - self.limit
+        if self.limit == 0:
+            return math.copysign(math.inf, distance) if distance else 0.0
         return distance / abs(self.limit)
 
     @property
