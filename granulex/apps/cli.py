@@ -1,4 +1,4 @@
-"""The command line of granulex: run, sweep, examples, show, verify, bench, figure.
+"""The command line of granulex: run, sweep, design, examples, show, verify, bench, figure.
 
 Every failure is one line on stderr and an exit code (EXIT_CODES); ``--debug`` shows the
 traceback of an internal error instead.
@@ -167,6 +167,25 @@ def _sweep(args) -> int:
     return 0 if not result.failed else 3
 
 
+def _design(args) -> int:
+    from .design.matrices import EXPERIMENTS, read_controls, run_matrix
+
+    if args.experiment not in EXPERIMENTS:
+        raise OptionError("design", args.experiment, f"one of {', '.join(EXPERIMENTS)}")
+    out = output_directory("--out", args.out or Path("granulex-out") / args.experiment, create=False)
+    checkpoint = out / "cases" / "sweep-definition.json"
+    if checkpoint.exists() and not args.resume:
+        raise OptionError("--out", str(out), "a directory without an unfinished matrix (it holds one: finish it with "
+                                             "--resume, or choose another --out)")
+    controls = read_controls(args.controls, EXPERIMENTS[args.experiment]) if args.controls else None
+    matrix = run_matrix(args.experiment, controls, out=out, executor=args.executor, workers=args.workers,
+                        scheduler=args.scheduler)
+    paths = matrix.write(out)
+    print(f"{args.experiment}: {len(matrix.rows) - len(matrix.failed)} of {len(matrix.rows)} rows solved; wrote "
+          f"{', '.join(str(p) for p in paths)}")
+    return 3 if matrix.failed else 0
+
+
 def _figure(args) -> int:
     from .figures import figure
 
@@ -267,6 +286,15 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--startup", action="store_true", help="what starting granulex costs, in fresh processes")
     bench.add_argument("--out", default="bench", help="output directory (default: bench/)")
     bench.set_defaults(func=_bench)
+    design = sub.add_parser("design", help="the test matrices of Appendix E: viscous-dissipation (Table 1) or "
+                                           "viscous-drag", epilog=EPILOG, **common)
+    design.add_argument("experiment", metavar="EXPERIMENT", help="viscous-dissipation or viscous-drag")
+    design.add_argument("--controls", metavar="FILE.csv", help="the control rows (default: a grid spanning the "
+                                                               "thesis's ranges; docs/design.md)")
+    design.add_argument("--out", help="output directory (default granulex-out/EXPERIMENT)")
+    design.add_argument("--resume", action="store_true", help="finish the interrupted matrix in --out")
+    _executor_options(design)
+    design.set_defaults(func=_design)
     fig = sub.add_parser("figure", help=f"draw a thesis figure by number ({', '.join(FIGURES)})", **common)
     fig.add_argument("number")
     fig.add_argument("--out", help="PNG file or directory (default figure_<number>.png)")
