@@ -357,7 +357,7 @@ def measured_moments(u_x, T, *, U_tr, pixel_noise=0.0, alpha=0.0, d_shear=0.0, G
     T (1 - α/3) (6.30; ``collisions="poisson"`` for :func:`poisson_collision_factor`, "none"),
     pixels add ``pixel_noise`` = (pF)²/6 (6.20) to each component, and the tracker keeps the
     displacements shorter than L_tr, |ṽ| ≤ U_tr (``window`` "circle", 6.5, or the square
-    "rectangle", 6.7) — applied in that order to a Gaussian of that variance whose C_x C_y
+    "rectangle", 6.7; U_tr = ∞ keeps everything) — applied in that order to a Gaussian of that variance whose C_x C_y
     correlation is the one of (6.6), averaged by the collisions. Each error alone is its own
     equation: pixel_noise = 0, alpha = 0 gives (6.9)-(6.12); U_tr → ∞ gives T(1 - α/3) + (pF)²/6.
     """
@@ -367,6 +367,9 @@ def measured_moments(u_x, T, *, U_tr, pixel_noise=0.0, alpha=0.0, d_shear=0.0, G
     T_seen = T * factor + np.asarray(pixel_noise, dtype=float)
     # the covariance -k T² of (6.6) is averaged by collisions like T and untouched by pixel noise
     d_shear_seen = np.asarray(d_shear, dtype=float) * factor * np.sqrt(T / T_seen)
+    if np.all(np.isinf(U_tr)):  # no tracking limit: nothing is lost
+        one = np.ones(np.broadcast(u_x, T_seen).shape)
+        return WindowMoments(one, u_x * one, 0.0 * one, T_seen * one, T_seen * one)
     if window == "rectangle":
         return rectangle_window(u_x, T_seen, U_tr, d_shear_seen, G)
     return circle_window(u_x, T_seen, U_tr, d_shear_seen, G)

@@ -1,0 +1,130 @@
+"""The tracker against the truth of a synthetic sequence (§6.1 targets, docs/measurement.md).
+
+:func:`compare_detections` matches, frame by frame, the detected centres of tracks.csv to the
+true centres of truth.csv: the detection rate of unoccluded spheres, the rms centre error,
+the detections of partly occluded spheres and the false detections (near no sphere).
+:func:`compare_strips` sets the tracked strip statistics beside the virtual camera's
+prediction for the same camera (and the solution the sequence was drawn from).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+from attrs import define
+
+
+def _rows_by_frame(path, keys):
+    out = {}
+    with open(path, newline="") as fh:
+        for r in csv.DictReader(fh):
+            out.setdefault(int(r["frame"]), []).append([float(r[k]) for k in keys])
+    return {k: np.array(v) for k, v in out.items()}
+
+
+@define(frozen=True)
+class DetectionReport:
+    frames: int
+    unoccluded: int  # unoccluded spheres in all frames
+    detected: int  # of them, matched by a detection within ``match_radius``
+    centre_error_rms_px: float  # over the matched unoccluded spheres, per coordinate pair |Δ|
+    centre_error_max_px: float
+    occluded_detections: int  # detections matched to partly occluded spheres
+    false_detections: int  # detections near no sphere
+    detections: int
+    match_radius_px: float
+
+    @property
+    def detection_rate(self) -> float:
+        return self.detected / self.unoccluded if self.unoccluded else float("nan")
+
+    @property
+    def false_per_frame(self) -> float:
+        return self.false_detections / self.frames
+
+    def describe(self) -> str:
+        return (f"{self.frames} frames: {self.detected} of {self.unoccluded} unoccluded spheres detected "
+                f"({100 * self.detection_rate:.2f}%), centre error {self.centre_error_rms_px:.3f} px rms "
+                f"(max {self.centre_error_max_px:.2f}); {self.detections} detections, of which "
+                f"{self.occluded_detections} of partly occluded spheres and {self.false_detections} false "
+                f"({self.false_per_frame:.2f} per frame)")
+
+
+def compare_detections(tracks_csv, truth_csv, diameter_px: float, match_fraction: float = 0.25) -> DetectionReport:
+    """Match detections to true centres in every frame (one-to-one, nearest first, within
+    ``match_fraction`` of a diameter)."""
+    from scipy.optimize import linear_sum_assignment
+    from scipy.spatial.distance import cdist
+
+    det = _rows_by_frame(tracks_csv, ("x_px", "y_px"))
+    truth = _rows_by_frame(truth_csv, ("x_px", "y_px", "unoccluded"))
+    radius = match_fraction * diameter_px
+    n_unocc = n_hit = n_occ = n_false = n_det = 0
+    errors = []
+    frames = sorted(truth)
+    for k in frames:
+        t = truth[k]
+        d = det.get(k, np.zeros((0, 2)))
+        n_det += len(d)
+        unocc = t[:, 2] > 0.5
+        n_unocc += int(unocc.sum())
+        if not len(d):
+            continue
+        D = cdist(t[:, :2], d)
+        r, c = linear_sum_assignment(np.where(D <= radius, D, 1e9))
+        ok = D[r, c] <= radius
+        r, c = r[ok], c[ok]
+        hit = unocc[r]
+        n_hit += int(hit.sum())
+        n_occ += int((~hit).sum())
+        n_false += len(d) - len(c)
+        errors.append(D[r[hit], c[hit]])
+    e = np.concatenate(errors) if errors else np.zeros(0)
+    return DetectionReport(len(frames), n_unocc, n_hit, float(np.sqrt(np.mean(e**2))) if len(e) else float("nan"),
+                           float(e.max()) if len(e) else float("nan"), n_occ, n_false, n_det, radius)
+
+
+@define(frozen=True)
+class StripComparison:
+    """Tracked strip statistics beside the prediction, per strip: y/H, samples, measured
+    ũ_x/U, T̃_xx/U² with their standard errors, predicted ones, the true ones, and
+    z = (measured - predicted)/standard error."""
+
+    columns: dict
+
+    def agreement(self, key: str, min_samples: int = 200) -> dict:
+        """rms and largest |z| of ``key`` ("u_x" or "T_xx") over the strips with enough samples,
+        and the fraction within 2 standard errors."""
+        c = self.columns
+        z = c[f"z_{key}"]
+        use = (c["samples"] >= min_samples) & np.isfinite(z)
+        if not use.any():
+            return {"strips": 0, "rms_z": float("nan"), "max_abs_z": float("nan"), "within_2se": float("nan")}
+        zs = z[use]
+        return {"strips": int(use.sum()), "rms_z": float(np.sqrt(np.mean(zs**2))), "max_abs_z": float(np.abs(zs).max()),
+                "within_2se": float(np.mean(np.abs(zs) <= 2.0))}
+
+
+def compare_strips(track_dir, measurement) -> StripComparison:
+    """The strips of ``granulex track`` (strips.csv, in U and H) against a virtual-camera
+    :class:`~granulex.apps.measure.camera.Measurement` with the same strip edges."""
+    with open(Path(track_dir) / "strips.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    t = {k: np.array([float(r[k]) if r[k] != "" else math.nan for r in rows]) for k in rows[0]}
+    m = measurement.columns
+    n = min(len(t["samples"]), len(m["y_over_H"]))
+    cols = {"y_over_H": m["y_over_H"][:n], "samples": t["samples"][:n]}
+    for key, unit in (("u_x", "over_U"), ("T_xx", "over_U2")):
+        meas, se = t[f"{key}_{unit}"][:n], t[f"{key}_se_{unit}"][:n]
+        pred, true = m[f"{key}_measured_{unit}"][:n], m[f"{key}_true_{unit}"][:n]
+        cols.update({f"{key}_tracked": meas, f"{key}_se": se, f"{key}_predicted": pred, f"{key}_true": true,
+                     f"z_{key}": (meas - pred) / se})
+    return StripComparison(cols)
+
+
+def camera_of(frames_dir) -> dict:
+    return json.loads((Path(frames_dir) / "camera.json").read_text())
