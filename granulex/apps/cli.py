@@ -1,4 +1,5 @@
-"""The command line of granulex: run, sweep, examples, show, verify, bench, figure.
+"""The command line of granulex: run, sweep, examples, show, verify, bench, figure, and the
+measurement commands of Chapter 6 (camera-window, measure, synth, track: granulex.apps.measure).
 
 Every failure is one line on stderr and an exit code (EXIT_CODES); ``--debug`` shows the
 traceback of an internal error instead.
@@ -189,6 +190,23 @@ def _package_version() -> str:
         return "unknown"
 
 
+def _measurement(name: str):
+    """A command of the measurement app (granulex.apps.measure, Chapter 6), imported when run."""
+    def run(args):
+        from .measure.commands import COMMANDS
+
+        return COMMANDS[name](args)
+    return run
+
+
+MEASUREMENT_COMMANDS = {
+    "camera-window": "frame rates at which the measured T_xx errs by less than a tolerance (§6.3, Fig. 6.5)",
+    "measure": "what a camera at the window measures of a solution, strip by strip (§6.2, Fig. 6.6)",
+    "synth": "synthetic image sequences of a solution or of trajectories, with their truth (§6.1)",
+    "track": "track spheres in a directory of frames: edges, circle template, linking within L_tr (§6.1)",
+}
+
+
 def build_parser() -> argparse.ArgumentParser:
     common = dict(formatter_class=argparse.RawDescriptionHelpFormatter)
     p = _Parser(prog="granulex", description="Kinetic-theory predictions of collisional granular and gas-particle "
@@ -238,6 +256,12 @@ def build_parser() -> argparse.ArgumentParser:
     fig.add_argument("number")
     fig.add_argument("--out", help="PNG file or directory (default figure_<number>.png)")
     fig.set_defaults(func=_figure)
+    from .measure.commands import add_arguments
+
+    for name, text in MEASUREMENT_COMMANDS.items():
+        mp = sub.add_parser(name, help=text, **common)
+        add_arguments(name, mp)
+        mp.set_defaults(func=_measurement(name))
     return p
 
 

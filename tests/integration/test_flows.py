@@ -17,6 +17,7 @@ EXPECTED_EFFECTS = {
     "body_force_fig3_4": {"collisional_transport", "inelastic_dissipation", "side_walls", "body_force"},
     "couette_fig3_5": {"collisional_transport", "inelastic_dissipation", "side_walls", "curvature"},
     "cross_section_fig3_2": {"collisional_transport", "inelastic_dissipation"},
+    "tracking_fig6_2": {"collisional_transport", "inelastic_dissipation", "side_walls"},  # Figs. 6.2-6.4
     # binary mixtures (Figs. 3.8-3.11), model binary_mixture_1d
     **{name: {"collisional_transport", "inelastic_dissipation"} for name in ("binary_fig3_8", "binary_fig3_9",
                                                                                "binary_fig3_10", "binary_fig3_11",

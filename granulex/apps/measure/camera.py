@@ -308,7 +308,7 @@ def measure_solution(source, camera: Camera, *, frames: int | None = None, view_
     In each strip the camera samples spheres in proportion to ν(y); each point carries the
     local distribution (6.6) with u(y), T(y), ∂u/∂y, and is measured by
     :func:`~granulex.apps.measure.errors.measured_moments` (collisions at α = f_coll/F with
-    f_coll of (6.24), pixels (6.20), the tracking window |ṽ| ≤ L_tr F); the strip's statistics
+    f_coll of (6.24), or the profile's measured one, pixels (6.20), the tracking window |ṽ| ≤ L_tr F); the strip's statistics
     pool its points weighted by ν and the tracked fraction, so the mean-velocity gradient
     across the strip enters as (6.35) does. Each contribution is also computed alone. With
     ``frames``, the expected number of velocity samples (spheres within a diameter of the
@@ -321,13 +321,13 @@ def measure_solution(source, camera: Camera, *, frames: int | None = None, view_
     if width > profile.H:
         raise SceneError("strip", width, f"a strip no wider than the flow ({profile.H:.4g} m)")
     edges = strip_edges(profile, width)
-    x, w = np.polynomial.legendre.leggauss(_NODES_PER_STRIP)
+    x, w = E.gauss_legendre(_NODES_PER_STRIP)
     lo, hi = edges[:-1, None], edges[1:, None]
     y = 0.5 * (lo + hi) + 0.5 * (hi - lo) * x  # (strips, nodes)
     wq = 0.5 * (hi - lo) * w
     u, T, nu, gamma = profile.at(y)
     G = E.radial_G(nu, profile.radial_distribution)
-    alpha = E.collision_frequency(nu, T, d, G=G) / cam.frame_rate
+    alpha = profile.collision_frequency(y) / cam.frame_rate
     noise = E.pixel_temperature_error(cam.resolution, cam.frame_rate)
     Utr = cam.tracking_limit * d * cam.frame_rate
     ds = d * gamma

@@ -29,6 +29,7 @@ restored and why):
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 from attrs import define
@@ -180,6 +181,13 @@ def rectangle_window(u_x, T, U_tr, d_shear=0.0, G=1.0) -> WindowMoments:
 
 
 _GL_NODES = 96
+
+
+@lru_cache(maxsize=4)
+def gauss_legendre(n: int):
+    """Gauss–Legendre nodes and weights on [-1, 1] (computed once per n)."""
+    return np.polynomial.legendre.leggauss(n)
+
 _TAIL = 9.0  # the window is integrated within ±9√T of its point nearest the mean (the rest is < e^-40)
 
 
@@ -195,7 +203,7 @@ def _window_quadrature(u_x, T, U_tr, d_shear, G, shape: str) -> WindowMoments:
     value at c, so the moments stay finite where the acceptance underflows."""
     u_x, T, U_tr, d_shear = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (u_x, T, U_tr, d_shear)))
     G = np.broadcast_to(np.asarray(G, dtype=float), u_x.shape)
-    x, w = np.polynomial.legendre.leggauss(_GL_NODES)
+    x, w = gauss_legendre(_GL_NODES)
     ux, TT, Ut, ds = (v[..., None] for v in (u_x, T, U_tr, d_shear))
     k = shear_coefficient(TT, ds, G[..., None])
     sq = np.sqrt(TT)

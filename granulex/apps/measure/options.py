@@ -49,12 +49,12 @@ def velocity(field: str, value) -> float:
 def positive(field: str, value, what: str) -> float:
     """A finite number > 0 given without unit (e.g. L_tr/d, pixels per diameter)."""
     return units.number(field, value, low=0.0, low_open=True, high=float("inf"), high_open=True,
-                        what=f"{what}, a number > 0")
+                        what=what)
 
 
 def nonnegative(field: str, value, what: str) -> float:
     """A finite number ≥ 0 given without unit (noise, blur)."""
-    return units.number(field, value, low=0.0, high=float("inf"), high_open=True, what=f"{what}, a number ≥ 0")
+    return units.number(field, value, low=0.0, high=float("inf"), high_open=True, what=what)
 
 
 def fraction(field: str, value, what: str) -> float:

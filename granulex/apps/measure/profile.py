@@ -19,6 +19,7 @@ import numpy as np
 from attrs import define
 
 from ...core.errors import SceneError
+from . import errors as E
 
 
 @define(frozen=True)
@@ -35,6 +36,7 @@ class FlowProfile:
     H: float  # distance between the centre planes of the flow spheres at the two walls [m]
     radial_distribution: str = "carnahan_starling_torquato"
     source: str = ""
+    f_coll: np.ndarray | None = None  # measured collision frequency on the nodes [1/s]; None: (7.9)
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -83,6 +85,23 @@ class FlowProfile:
                                                  "solution directory (profiles.csv, summary.json)")
         return cls.from_solution(solve(load_scene(str(source)), n=points), source=str(source))
 
+    def write(self, folder) -> Path:
+        """profiles.csv and summary.json in the layout of ``Solution.write`` (the columns and
+        keys :meth:`from_directory` reads), so that a written profile is a SOURCE again."""
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        cols = {"y_over_H": self.y_over_H, "nu": self.nu, "u_over_U": self.u_over_U, "sqrtT_over_U": self.sqrtT_over_U}
+        with open(folder / "profiles.csv", "w", newline="") as fh:
+            wr = csv.writer(fh)
+            wr.writerow(cols)
+            for row in zip(*cols.values()):
+                wr.writerow([f"{x:.12g}" for x in row])
+        summary = {"title": self.title, "source": self.source, "H_over_sigma": self.H / self.diameter,
+                   "scales": {"sigma_m": self.diameter, "U_m_per_s": self.U},
+                   "closures": {"radial_distribution": self.radial_distribution}}
+        (folder / "summary.json").write_text(json.dumps(summary, indent=2))
+        return folder
+
     # ------------------------------------------------------------------ evaluation
     def at(self, y):
         """(u [m/s], T [m²/s²], ν, ∂u/∂y [1/s]) at positions y [m] across the flow (linear
@@ -93,6 +112,14 @@ class FlowProfile:
         y = np.asarray(y, dtype=float)
         return (np.interp(y, yn, u), np.interp(y, yn, (self.sqrtT_over_U * self.U) ** 2), np.interp(y, yn, self.nu),
                 np.interp(y, yn, gamma))
+
+    def collision_frequency(self, y):
+        """f_coll [1/s] at positions y: the measured one if the profile has it, else (7.9),
+        (24/√π) G(ν) √T/d with the profile's radial distribution."""
+        if self.f_coll is not None:
+            return np.interp(np.asarray(y, dtype=float), self.y_over_H * self.H, self.f_coll)
+        _, T, nu, _ = self.at(y)
+        return E.collision_frequency(nu, T, self.diameter, G=E.radial_G(nu, self.radial_distribution))
 
     @property
     def F0(self) -> float:

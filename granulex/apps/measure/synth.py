@@ -8,7 +8,8 @@ every frame: centre in pixels and metres, depth, velocity, visible fraction, whe
 unoccluded, collisions since the last frame; "unoccluded" means wholly inside the image,
 at least 99% of its disc not hidden by nearer spheres, and within a diameter of the window,
 centre z ≤ 1.5 d, as the "visible spheres" of §6.2.1) and ``camera.json`` (pixel size, frame rate, the
-image's place in the flow, d, U, H), which ``granulex track`` reads.
+image's place in the flow, d, U, H), which ``granulex track`` reads, and for a continuum
+source ``flow/`` (its profiles, as ``granulex run`` writes them).
 
 SOURCE is
 - a continuum solution (a scene, a solution directory, a Solution): positions are sampled
@@ -136,8 +137,8 @@ class SolutionSource:
     ``collisions``:
     - "contact" (default): hard spheres. The sample is made overlap-free, and a collision
       happens where two spheres touch and approach; both then draw new velocities from the
-      local distribution (6.6) (turned back along their line of centres if they would still
-      approach): the post-collision velocities are independent of the pre-collision ones, as
+      local distribution (6.6) (their fluctuations mirrored across the contact plane if they
+      would still approach): the post-collision velocities are independent of the pre-collision ones, as
       §6.2.3 assumes, the local distribution is kept, and the collision rate is the hard
       spheres' own, which (7.9) predicts (docs/measurement.md gives the measured ratio);
     - "poisson": points that may overlap, each drawing a new velocity at the instants of a
@@ -216,31 +217,36 @@ class SolutionSource:
                                                         "synthetic sample be placed without overlap (ν ≲ 0.5)")
 
     def _collide(self):
-        """Touching, approaching pairs collide: new velocities from the local distribution,
-        their normal components exchanged if they would still approach (each sphere once)."""
+        """Touching, approaching pairs collide (each sphere once per substep): both draw new
+        velocities from the local distribution; if the pair would still approach, each
+        fluctuation C = v - u(y) is mirrored in the plane normal to the line of centres (a
+        symmetry of the isotropic part of 6.6, so T and the local mean are kept; exchanging
+        the velocities' normal components instead would carry u from one height to the other
+        and heat the flow by ~ (d ∂u/∂y)²)."""
         pairs, r = self._contacts()
         if not len(pairs):
             return np.zeros(len(self.ids), dtype=np.int64)
         i, j = pairs[:, 0], pairs[:, 1]
         approaching = np.einsum("ij,ij->i", self.vel[i] - self.vel[j], r) < 0
         i, j, r = i[approaching], j[approaching], r[approaching]
-        first = np.zeros(len(self.ids), dtype=bool)
+        taken = np.zeros(len(self.ids), dtype=bool)
         keep = []
         for k in range(len(i)):  # a sphere in several contacts collides with the first one
-            if not first[i[k]] and not first[j[k]]:
-                first[i[k]] = first[j[k]] = True
+            if not taken[i[k]] and not taken[j[k]]:
+                taken[i[k]] = taken[j[k]] = True
                 keep.append(k)
         i, j, r = i[keep], j[keep], r[keep]
-        both = np.concatenate([i, j])
-        self.vel[both] = self._draw_velocities(self.pos[both, 1])
         n = r / np.linalg.norm(r, axis=1)[:, None]
-        vi_n = np.einsum("ij,ij->i", self.vel[i], n)
-        vj_n = np.einsum("ij,ij->i", self.vel[j], n)
-        still = vi_n - vj_n < 0
-        swap = (vj_n - vi_n)[:, None] * n
-        self.vel[i] += np.where(still[:, None], swap, 0.0)
-        self.vel[j] -= np.where(still[:, None], swap, 0.0)
-        return first.astype(np.int64)
+        for a in (i, j):
+            self.vel[a] = self._draw_velocities(self.pos[a, 1])
+        still = np.einsum("ij,ij->i", self.vel[i] - self.vel[j], n) < 0
+        for a in (i, j):
+            mean = np.zeros((len(a), 3))
+            mean[:, 0] = self.profile.at(self.pos[a, 1])[0]
+            c = self.vel[a] - mean
+            mirrored = c - 2.0 * np.einsum("ij,ij->i", c, n)[:, None] * n
+            self.vel[a] = np.where(still[:, None], mean + mirrored, self.vel[a])
+        return taken.astype(np.int64)
 
     # ---------------------------------------------------------------- motion
     def _move(self, idx, dt):
@@ -271,9 +277,7 @@ class SolutionSource:
             self.t += dt
             return
         if self.mode == "poisson":
-            u, T, nu, _ = self.profile.at(self.pos[:, 1])
-            f = E.collision_frequency(nu, T, self.d, G=E.radial_G(nu, self.profile.radial_distribution))
-            counts = self.rng.poisson(f * dt)
+            counts = self.rng.poisson(self.profile.collision_frequency(self.pos[:, 1]) * dt)
         else:
             counts = np.zeros(n, dtype=np.int64)
         self.collided = counts
@@ -416,6 +420,8 @@ def synthesize(source, out_dir, *, frames: int, frame_rate="1000/s", pixel_size=
               "title": profile.title if profile is not None else "", "pixel_convention":
               "x_px, y_px: column and row with pixel centres at whole numbers; y_m = y_top_m - (y_px + 0.5) p"}
     (out / "camera.json").write_text(json.dumps(camera, indent=2))
+    if profile is not None:
+        profile.write(out / "flow")  # the flow the sequence was drawn from (a SOURCE for granulex measure)
     with open(out / "truth.csv", "w", newline="") as fh:
         wr = csv.writer(fh)
         wr.writerow(TRUTH_COLUMNS)

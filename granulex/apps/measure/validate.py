@@ -128,3 +128,112 @@ def compare_strips(track_dir, measurement) -> StripComparison:
 
 def camera_of(frames_dir) -> dict:
     return json.loads((Path(frames_dir) / "camera.json").read_text())
+
+
+def truth_profile(frames_dir, bins_per_diameter: int = 4):
+    """The flow a synthetic sequence really has, from its truth.csv: u_x(y) and T_xx(y) of the
+    unoccluded spheres (those the tracker is after) in bins of d/``bins_per_diameter``, the
+    collision frequency counted in the sequence (collisions per sphere and frame × F, all
+    spheres), and ν(y) of the flow it was drawn from (flow/). The error theory applied to this
+    profile predicts what the tracker should measure; the synthetic flow itself departs from
+    the solution by the free flights between collisions (docs/measurement.md)."""
+    from .profile import FlowProfile
+
+    folder = Path(frames_dir)
+    cam = camera_of(folder)
+    source = FlowProfile.from_directory(folder / "flow")
+    d, H, F = cam["diameter_m"], cam["H_m"], cam["frame_rate_per_s"]
+    y, vx, unocc, coll, frame = [], [], [], [], []
+    with open(folder / "truth.csv", newline="") as fh:
+        for r in csv.DictReader(fh):
+            y.append(float(r["y_m"]))
+            vx.append(float(r["vx_m_per_s"]))
+            unocc.append(r["unoccluded"] == "1")
+            coll.append(int(r["collisions"]))
+            frame.append(int(r["frame"]))
+    y, vx, unocc, coll, frame = map(np.asarray, (y, vx, unocc, coll, frame))
+    n_bins = max(int(round(bins_per_diameter * H / d)), 2)
+    edges = np.linspace(0.0, H, n_bins + 1)
+    j = np.clip(np.searchsorted(edges, y, side="right") - 1, 0, n_bins - 1)
+    u = np.full(n_bins, np.nan)
+    T = np.full(n_bins, np.nan)
+    f = np.full(n_bins, np.nan)
+    for b in range(n_bins):
+        m = unocc & (j == b)
+        if m.sum() > 2:
+            u[b], T[b] = vx[m].mean(), vx[m].var(ddof=1)
+        c = (j == b) & (frame > 0)
+        if c.any():
+            f[b] = coll[c].mean() * F
+    ok = np.isfinite(u) & np.isfinite(T) & np.isfinite(f)
+    yc = 0.5 * (edges[1:] + edges[:-1])[ok]
+    # the profile spans the walls: end nodes at 0 and H carry the outermost bins' values
+    yn = np.concatenate([[0.0], yc, [H]])
+    ext = lambda a: np.concatenate([[a[ok][0]], a[ok], [a[ok][-1]]])  # noqa: E731
+    U = source.U
+    nu = np.interp(yn / H, source.y_over_H, source.nu)
+    return FlowProfile(f"truth of {folder.name}", yn / H, ext(u) / U, np.sqrt(ext(T)) / U, nu, d, U, H,
+                       source.radial_distribution, str(folder), ext(f))
+
+
+@define(frozen=True)
+class LinkComparison:
+    """Each link of the tracker (one sphere in two consecutive frames) beside the true
+    displacement of the sphere it followed: ``tracked`` and ``true`` displacements (links, 2)
+    in pixels per frame, the mean height y/H of each link, and how many links joined two
+    different spheres."""
+
+    tracked: np.ndarray
+    true: np.ndarray
+    y_over_H: np.ndarray
+    wrong: int
+
+    @property
+    def noise_px(self) -> float:
+        """rms error of a tracked displacement, per component [px]."""
+        return float(np.sqrt(np.mean((self.tracked - self.true) ** 2)))
+
+    @property
+    def effective_pixel_ratio(self) -> float:
+        """p′/p such that (6.20) with p′ is the measured noise: var = (p′F)²/6 per component in
+        velocity, i.e. (p′/p)² = 6 var[px²]."""
+        return math.sqrt(6.0) * self.noise_px
+
+
+def compare_links(tracks_csv, truth_csv, diameter_px: float, height_over_H=None, match_fraction: float = 0.25):
+    """Match every detection to a true sphere (as :func:`compare_detections`) and set each link
+    of the tracker beside the true displacement; ``height_over_H`` (y_m → y/H) places links."""
+    from scipy.optimize import linear_sum_assignment
+    from scipy.spatial.distance import cdist
+
+    det = {}
+    with open(tracks_csv, newline="") as fh:
+        for r in csv.DictReader(fh):
+            det.setdefault(int(r["frame"]), []).append((float(r["x_px"]), float(r["y_px"]), int(r["track"])))
+    truth = _rows_by_frame(truth_csv, ("x_px", "y_px", "id", "y_m"))
+    radius = match_fraction * diameter_px
+    assoc = {}
+    for k, rows in det.items():
+        D = np.array(rows)
+        T = truth.get(k)
+        if T is None:
+            continue
+        dist = cdist(D[:, :2], T[:, :2])
+        a, b = linear_sum_assignment(np.where(dist <= radius, dist, 1e9))
+        for i, j in zip(a, b):
+            if dist[i, j] <= radius:
+                assoc[(k, int(D[i, 2]))] = (int(T[j, 2]), T[j, :2], T[j, 3], D[i, :2])
+    tracked, true, ys, wrong = [], [], [], 0
+    for (k, lab), (sid, tpos, y_m, dpos) in assoc.items():
+        prev = assoc.get((k - 1, lab))
+        if prev is None:
+            continue
+        if prev[0] != sid:
+            wrong += 1
+            continue
+        tracked.append(dpos - prev[3])
+        true.append(tpos - prev[1])
+        ys.append(0.5 * (y_m + prev[2]))
+    ys = np.asarray(ys)
+    return LinkComparison(np.asarray(tracked).reshape(-1, 2), np.asarray(true).reshape(-1, 2),
+                          height_over_H(ys) if height_over_H else ys, wrong)

@@ -1,0 +1,279 @@
+"""Figs. 6.2-6.6: the error theory against synthetic measurements (``granulex figure 6.x``).
+
+Figs. 6.2-6.4 and the symbols of 6.6 track synthetic sequences (:mod:`.studies`; each figure
+runs its cases, a few minutes, with progress on stderr); Fig. 6.5 is the theory alone. The
+thesis's molecular-dynamics data are not available; the synthetic sequences take their place.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from . import errors as E
+
+FIG65 = {"u_over_U": 0.5, "sqrtT_over_U": 0.08, "nu": 0.3, "d_over_p": 100.0, "Ltr_over_d": 0.25,
+         "d_over_p_experiment": 41.0}
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path, title):
+    fig.suptitle(title, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    _plt().close(fig)
+
+
+def _arr(v):
+    return np.array([np.nan if x is None else x for x in v], dtype=float)
+
+
+# ------------------------------------------------------------------ Fig. 6.5
+def figure_6_5(path):
+    """Fig. 6.5: the relative errors in T_xx against F/F₀ for u_x/U = 0.5, √T/U = 0.08, ν = 0.3
+    (the caption's state) with L_tr = d/4 and d/p = 100 (the caption gives neither; with these
+    its two statements hold: a window at ±10%, none at ±5%), the pixel error at the
+    experiment's 41 pixels per diameter beside it, and the admissible windows."""
+    from .camera import camera_window
+
+    plt = _plt()
+    s = FIG65
+    G = float(E.radial_G(s["nu"]))
+    F = np.geomspace(0.4, 6.0, 600)
+    kw = dict(u_star=s["u_over_U"], T_star=s["sqrtT_over_U"] ** 2, G=G, Ltr_over_d=s["Ltr_over_d"])
+    circle = E.relative_errors(F, d_over_p=s["d_over_p"], window="circle", **kw)
+    square = E.relative_errors(F, d_over_p=s["d_over_p"], window="rectangle", **kw)
+    coarse = E.relative_errors(F, d_over_p=s["d_over_p_experiment"], window="circle", **kw)
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    valid = circle["alpha"] < E.COLLISION_VALIDITY
+    ax.plot(F, 100 * circle["tracking"], "k-", label="tracking, circle (6.5)")
+    ax.plot(F, 100 * square["tracking"], "k-", lw=0.6, alpha=0.5, label="tracking, square (6.11)")
+    ax.plot(F, 100 * circle["pixel"], "k--", label=f"pixels (6.22), d/p = {s['d_over_p']:g}")
+    ax.plot(F, 100 * coarse["pixel"], "k--", lw=0.6, alpha=0.5, label=f"pixels, d/p = {s['d_over_p_experiment']:g}")
+    ax.plot(F[valid], 100 * circle["collisions"][valid], "k:", lw=1.5, label="collisions (6.30), α < 1")
+    ax.plot(F, 100 * circle["combined"], "-", color="tab:red", lw=1, label="all together")
+    windows = []
+    for tol, colour in ((0.10, "tab:blue"), (0.05, "tab:orange")):
+        ax.axhline(100 * tol, color="0.5", ls=":", lw=0.8)
+        ax.axhline(-100 * tol, color="0.5", ls=":", lw=0.8)
+        w = camera_window(u_over_U=s["u_over_U"], sqrtT_over_U=s["sqrtT_over_U"], nu=s["nu"],
+                          diameter_px=s["d_over_p"], tracking_limit=s["Ltr_over_d"], tolerance=tol)
+        windows.append(w)
+        if w.interval:
+            ax.axvspan(*w.interval, color=colour, alpha=0.15, label=f"±{100 * tol:g}%: F/F0 {w.interval[0]:.2f}-"
+                                                                    f"{w.interval[1]:.2f}")
+    ax.set_xscale("log")
+    ax.set_ylim(-40, 40)
+    ax.set_xlabel("$F/F_0$, $F_0 = U/(d/2)$ (6.21)")
+    ax.set_ylabel("relative error in $T_{xx}$ [%]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=6.5, loc="lower right")
+    none = [w for w in windows if w.interval is None]
+    note = "; ".join(f"±{100 * w.tolerance:g}%: no frame rate (best {100 * w.best_error:.1f}% at F/F0 = {w.best:.2f})"
+                     for w in none)
+    _save(fig, path, "Fig. 6.5 conditions: $u_x/U$ = 0.5, $T^{1/2}/U$ = 0.08, ν = 0.3; L_tr = d/4, d/p = 100 (ours)"
+          + (f"\n{note}" if note else ""))
+    return windows
+
+
+# ------------------------------------------------------------------ Fig. 6.6
+def figure_6_6(path, frames: int = 200, synthetic: bool = True, work=None, cases=None):
+    """Fig. 6.6: the cell of Fig. 3.2 (U = 0.8 m/s, ν̄ = 0.3), 1000 frames/s, 41 pixels per
+    diameter, L_tr = d/4: the solution (solid), the virtual camera on it (dashed: the thesis's
+    "simulation results corrupted by errors predicted by the theory"), and a synthetic
+    sequence of the same flow tracked end to end (symbols, with the theory on the truth of the
+    sequence as a dotted line)."""
+    from .camera import Camera, measure_solution
+    from .studies import FIG66, flow, study_fig_6_6
+
+    plt = _plt()
+    prof = flow(FIG66)
+    p = prof.diameter / 41.0
+    m = measure_solution(prof, Camera(1000.0, p, 0.25, strip=prof.diameter / 2))
+    c = m.columns
+    fig, axes = plt.subplots(1, 2, figsize=(8.4, 4.0), sharey=True)
+    axes[0].plot(prof.u_over_U, prof.y_over_H, "k-", label="solution")
+    axes[0].plot(c["u_x_measured_over_U"], c["y_over_H"], "k--", label="virtual camera (theory)")
+    axes[1].plot(prof.sqrtT_over_U**2, prof.y_over_H, "k-", label="solution")
+    axes[1].plot(c["T_xx_measured_over_U2"], c["y_over_H"], "k--", label="virtual camera (theory)")
+    title = "Fig. 6.6 conditions: Fig. 3.2 cell, U = 0.8 m/s, ν̄ = 0.3, 1000 frames/s, d/p = 41, L_tr = d/4"
+    case = cases
+    if synthetic and case is None:
+        with tempfile.TemporaryDirectory() as tmp:
+            case = study_fig_6_6(work or tmp, frames=frames, quiet=False)["fig_6_6"]
+    if case is not None:
+        frames = case["settings"]["frames"]
+        _synthetic_profiles(axes, case)
+        a = case["agreement"]
+        title += (f"\nsynthetic, {frames} frames: tracked vs theory rms z = {a['u_x']['rms_z']:.2f} (u_x), "
+                  f"{a['T_xx']['rms_z']:.2f} (T_xx) over {a['T_xx']['strips']} strips; detected "
+                  f"{100 * case['detection']['rate']:.1f}% of unoccluded spheres")
+    for ax, label in zip(axes, ("$u_x/U$", "$T_{xx}/U^2$")):
+        ax.set_xlabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("$y/H$ (moving wall at 1)")
+    _save(fig, path, title)
+    return {"measurement": m, "synthetic": case}
+
+
+def _synthetic_profiles(axes, case, marker="o", label="tracked synthetic", colour="tab:red"):
+    s = case["strips"]
+    y = _arr(s["y_over_H"])
+    use = _arr(s["samples"]) >= 200
+    for ax, key in zip(axes, ("u_x", "T_xx")):
+        ax.errorbar(_arr(s[f"{key}_tracked"])[use], y[use], xerr=2 * _arr(s[f"{key}_se"])[use], fmt=marker,
+                    color=colour, ms=4, capsize=2, label=f"{label} (±2 s.e.)")
+        ax.plot(_arr(s[f"{key}_predicted"])[use], y[use], ":", color=colour, lw=1,
+                label="theory on the sequence's truth")
+
+
+# ------------------------------------------------------------------ Fig. 6.2
+def figure_6_2(path, frames: int = 200, work=None, cases=None):
+    """Fig. 6.2: tracking loss in the cell of Figs. 6.2-6.4 (walls at ±U/2, ν̄ = 0.45),
+    U_tr/U = 1 and 0.2: the tracked ũ_x and T̃_xx (symbols) against the theory (lines)."""
+    from .studies import study_fig_6_2
+
+    plt = _plt()
+    if cases is None:
+        with tempfile.TemporaryDirectory() as tmp:
+            cases = study_fig_6_2(work or tmp, frames=frames, quiet=False)["fig_6_2"]
+    fig, axes = plt.subplots(1, 2, figsize=(8.4, 4.0), sharey=True)
+    notes = []
+    for (name, case), (marker, colour) in zip(cases.items(), (("s", "tab:blue"), ("o", "tab:red"))):
+        _synthetic_profiles(axes, case, marker, name.replace("_over_", "/"), colour)
+        t = case["truth"]
+        a = case["agreement"]
+        notes.append(f"{name.replace('_over_', '/')}: rms z {a['u_x']['rms_z']:.2f} (u), {a['T_xx']['rms_z']:.2f} (T)")
+    axes[0].plot(_arr(t["u_over_U"]), _arr(t["y_over_H"]), "k-", lw=0.8, label="true (the sequence)")
+    axes[1].plot(_arr(t["T_over_U2"]), _arr(t["y_over_H"]), "k-", lw=0.8, label="true (the sequence)")
+    for ax, label in zip(axes, ("$u_x/U$", "$T_{xx}/U^2$")):
+        ax.set_xlabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6)
+    axes[0].set_ylabel("$y/H$")
+    _save(fig, path, "Fig. 6.2 conditions: walls at ±U/2, ν̄ = 0.45, F/F0 = 1.25, d/p = 34; " + "; ".join(notes))
+    return cases
+
+
+# ------------------------------------------------------------------ Fig. 6.3
+def figure_6_3(path, frames: int = 200, work=None, cases=None):
+    """Fig. 6.3: the pixel error. (a) ΔT_xx/T_xx across the cell for d/p = 17 … 50 with
+    whole-pixel centres (symbols: tracked minus true variance of the same links) against
+    (6.20) (lines); (b) the measured ΔT over (pF)²/6 against d/p, whole-pixel and sub-pixel."""
+    from .studies import study_fig_6_3
+
+    plt = _plt()
+    if cases is None:
+        with tempfile.TemporaryDirectory() as tmp:
+            cases = study_fig_6_3(work or tmp, frames=frames, quiet=False)["fig_6_3"]
+    fig, axes = plt.subplots(1, 2, figsize=(8.8, 4.0))
+    ratios = {"none": [], "fit": []}
+    for (name, case), colour in zip(cases.items(), np.repeat(["tab:blue", "tab:green", "tab:orange", "tab:red"], 2)):
+        dp = case["settings"]["diameter_px"]
+        refine = case["settings"]["refine"]
+        b = case["links"]["by_strip"]
+        y = _arr(case["strips"]["y_over_H"])
+        n = np.array(b["n"])
+        dT = _arr(b["T_tracked"]) - _arr(b["T_true"])
+        T = _arr(case["strips"]["T_xx_true"])
+        theory = case["links"]["pixel_theory_over_U2"]
+        use = n >= 200
+        ratios[refine].append((dp, float(np.sum(n[use] * dT[use]) / np.sum(n[use]) / theory)))
+        if refine == "none":
+            axes[0].plot(100 * dT[use] / T[use], y[use], "o", color=colour, ms=4, label=f"d/p = {dp:g}, tracked")
+            axes[0].plot(100 * theory / T[use], y[use], "-", color=colour, lw=1)
+    axes[0].set_xlabel("ΔT_xx/T_xx from pixels [%]  (lines: (6.20))")
+    axes[0].set_ylabel("$y/H$")
+    for refine, style, label in (("none", "o-", "whole-pixel centres (template match)"),
+                                 ("fit", "s-", "sub-pixel circle fit")):
+        r = np.array(ratios[refine])
+        axes[1].plot(r[:, 0], r[:, 1], style, label=label)
+    axes[1].axhline(1.0, color="k", lw=0.8, label="(6.20): centre relocated to its pixel's centre")
+    axes[1].set_xlabel("pixels per diameter d/p")
+    axes[1].set_ylabel("measured ΔT_xx / ((pF)²/6)")
+    axes[1].set_ylim(bottom=0)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6.5)
+    _save(fig, path, "Fig. 6.3 conditions: the cell of Fig. 6.2, F/F0 = 1.85, L_tr = 0.45 d, no tracking loss")
+    return cases
+
+
+# ------------------------------------------------------------------ Fig. 6.4
+def figure_6_4(path, frames: int = 200, work=None, cases=None):
+    """Fig. 6.4: T̃_xx/T_xx against α = f_coll Δt at y/H ≈ 0.5 and 0.8 (tracked, less the
+    measured pixel noise of the links) for collisions as a Poisson process at (7.9) and as
+    hard-sphere contacts, against (6.30) and its Poisson form."""
+    from .studies import study_fig_6_4
+
+    plt = _plt()
+    if cases is None:
+        with tempfile.TemporaryDirectory() as tmp:
+            cases = study_fig_6_4(work or tmp, frames=frames, quiet=False)["fig_6_4"]
+    fig, ax = plt.subplots(figsize=(6.0, 4.2))
+    points = collision_points(cases)
+    styles = {("poisson", 0.5): ("s", "tab:blue"), ("poisson", 0.8): ("o", "tab:blue"),
+              ("contact", 0.5): ("^", "tab:red"), ("contact", 0.8): ("v", "tab:red")}
+    for (mode, yt), pts in points.items():
+        pts = np.array(pts)
+        marker, colour = styles[(mode, yt)]
+        ax.errorbar(pts[:, 0], pts[:, 1], yerr=2 * pts[:, 2], fmt=marker, color=colour, ms=4, capsize=2,
+                    label=f"{mode}, y/H ≈ {yt:g}")
+    a = np.linspace(0.0, 2.5, 200)
+    ax.plot(a, E.collision_factor(a), "k-", label="(6.30): 1 - α/3")
+    ax.plot(a, E.poisson_collision_factor(a), "k--", label="every collision counted: 2(α - 1 + e^-α)/α²")
+    ax.axvline(1.0, color="0.6", ls=":", lw=0.8)
+    ax.set_xlabel("α = f_coll/F (counted in the sequence)")
+    ax.set_ylabel("$\\tilde T_{xx}/T_{xx}$")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=6.5)
+    _save(fig, path, "Fig. 6.4 conditions: the cell of Fig. 6.2, d/p = 34, L_tr = 0.45 d, F/F0 = 0.3-3 (±2 s.e.)")
+    return cases
+
+
+def collision_points(cases: dict, y_targets=(0.5, 0.8)) -> dict:
+    """{(mode, y): [(α counted, T̃/T, s.e.)]}: in the strip nearest each y, the tracked T̃_xx less
+    the measured noise of the links' displacements, over the true T_xx of the strip."""
+    out = {}
+    for case in cases.values():
+        mode = case["settings"]["collisions"]
+        F = case["settings"]["frame_rate_per_s"]
+        s, t = case["strips"], case["truth"]
+        y = _arr(s["y_over_H"])
+        for yt in y_targets:
+            k = int(np.nanargmin(np.abs(y - yt)))
+            T_true = s["T_xx_true"][k]
+            noise = case["links"]["pixel_theory_over_U2"] * case["links"]["effective_pixel_ratio"] ** 2
+            alpha = float(np.interp(y[k], t["y_over_H"], t["f_coll_per_s"])) / F
+            out.setdefault((mode, yt), []).append((alpha, (s["T_xx_tracked"][k] - noise) / T_true,
+                                                   s["T_xx_se"][k] / T_true))
+    return out
+
+
+FIGURES = {"6.2": ("fig_6_2", "figure_6_2"), "6.3": ("fig_6_3", "figure_6_3"), "6.4": ("fig_6_4", "figure_6_4"),
+           "6.6": ("fig_6_6", "figure_6_6")}
+
+
+def draw_from_results(results: dict, out) -> list:
+    """Draw the figures of the studies in ``results`` (as :func:`~.studies.main` collects
+    them) into ``out``, and Fig. 6.5; returns the paths."""
+    out = Path(out)
+    paths = [out / "figure_6_5.png"]
+    figure_6_5(paths[0])
+    for number, (key, func) in FIGURES.items():
+        if key in results:
+            path = out / f"figure_{number.replace('.', '_')}.png"
+            globals()[func](path, cases=results[key])
+            paths.append(path)
+    return paths
