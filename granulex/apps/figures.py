@@ -198,6 +198,11 @@ FIGURES = {
     "4.10": (_APP, "gas_figure", "gas-particle flow: effect of the mean volume fraction",
              {"number": "4.10"}),
     "4.11": (_APP, "gas_figure", "gas-particle flow: effect of the channel width", {"number": "4.11"}),
+    "6.2": ("granulex.apps.measure.figures", "figure_6_2", "tracking loss: tracked synthetic profiles vs the error theory"),
+    "6.3": ("granulex.apps.measure.figures", "figure_6_3", "pixel size: the tracker's pixel error vs (6.20)"),
+    "6.4": ("granulex.apps.measure.figures", "figure_6_4", "undetected collisions: measured T_xx vs (6.30)"),
+    "6.5": ("granulex.apps.measure.figures", "figure_6_5", "frame rate: the errors in T_xx against F/F0 (§6.3)"),
+    "6.6": ("granulex.apps.measure.figures", "figure_6_6", "what the camera measures in the Fig. 3.2 cell (§6.3)"),
     "B.1": ("granulex.symbolic.flat_figures", "figure_B_1", "flat walls, Appendix B"),
     "B.2": ("granulex.symbolic.flat_figures", "figure_B_2", "flat walls, Appendix B"),
 }

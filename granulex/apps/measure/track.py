@@ -56,16 +56,17 @@ BATCHES = 10  # batch means for the standard errors of the strip statistics
 @define(frozen=True)
 class TrackerSettings:
     """What the tracker needs: sphere diameter in pixels, L_tr/d, the linker, and the
-    detection parameters (Canny σ and hysteresis quantiles of the gradient magnitude, the
-    fraction of the template that must coincide, the least centre distance of two spheres
-    over d, the sub-pixel refinement, the full-rescan period)."""
+    detection parameters (Canny σ; the hysteresis thresholds as fractions of the 99th
+    percentile of the smoothed gradient magnitude, so that they follow the image's contrast
+    whether spheres fill it or not; the fraction of an outline that must coincide; the least
+    centre distance of two spheres over d; the sub-pixel refinement; the full-rescan period)."""
 
     diameter_px: float
     tracking_limit: float
     linker: str = "nearest"
     canny_sigma: float = 1.2
-    low_quantile: float = 0.5
-    high_quantile: float = 0.7
+    low_threshold: float = 0.2
+    high_threshold: float = 0.4
     match_threshold: float = 0.6
     separation: float = 0.85
     refine: str = "fit"
@@ -155,10 +156,13 @@ class Detector:
         return best
 
     def edges(self, img, mask=None):
+        from scipy import ndimage
         from skimage.feature import canny
 
-        e = canny(img, sigma=self.s.canny_sigma, low_threshold=self.s.low_quantile,
-                  high_threshold=self.s.high_quantile, use_quantiles=True)
+        smooth = ndimage.gaussian_filter(img, self.s.canny_sigma)
+        strong = np.percentile(np.hypot(ndimage.sobel(smooth, 0), ndimage.sobel(smooth, 1)), 99.0)
+        e = canny(img, sigma=self.s.canny_sigma, low_threshold=self.s.low_threshold * strong,
+                  high_threshold=self.s.high_threshold * strong)
         return e if mask is None else e & mask
 
     def __call__(self, img, mask=None):
@@ -288,14 +292,20 @@ class StripStatistics:
             bN = self.sums[:, :, 0]
             bu = self.sums[:, :, 1] / bN
             bT = (self.sums[:, :, 2] - bN * bu**2) / (bN - 1)
-            full = np.sum(bN > 1, axis=0)
-            se_u = np.nanstd(bu, axis=0, ddof=1) / np.sqrt(full)
-            se_T = np.nanstd(bT, axis=0, ddof=1) / np.sqrt(full)
+        # batch means: the spread of the batches' estimates over √(batches), where ≥ 3 batches count
+        full = bN > 1
+        n_full = full.sum(axis=0)
+
+        def batch_se(x):
+            x = np.where(full, x, 0.0)
+            m = x.sum(axis=0) / np.maximum(n_full, 1)
+            var = np.where(full, (x - m) ** 2, 0.0).sum(axis=0) / np.maximum(n_full - 1, 1)
+            return np.where(n_full > 2, np.sqrt(var / np.maximum(n_full, 1)), np.nan)
+
         ulo, uhi = E.mean_interval(u, Tu, N, confidence)
         tlo, thi = E.temperature_interval(Tu, N, confidence)
-        return {"N": N, "u_x": u, "T_xx": Tu, "u_y": v, "T_yy": Tv, "u_x_se": np.where(full > 2, se_u, np.nan),
-                "T_xx_se": np.where(full > 2, se_T, np.nan), "u_x_low": ulo, "u_x_high": uhi, "T_xx_low": tlo,
-                "T_xx_high": thi}
+        return {"N": N, "u_x": u, "T_xx": Tu, "u_y": v, "T_yy": Tv, "u_x_se": batch_se(bu), "T_xx_se": batch_se(bT),
+                "u_x_low": ulo, "u_x_high": uhi, "T_xx_low": tlo, "T_xx_high": thi}
 
 
 # ------------------------------------------------------------------ the command
