@@ -153,7 +153,6 @@ def test_frames_are_read_one_at_a_time(sequence, tmp_path):
 def test_trajectory_csv_source(tmp_path):
     """Trajectories from a CSV: two spheres in uniform motion are rendered where the CSV puts
     them and tracked at their velocity (each link within 0.3 px, their mean within 0.05 px)."""
-    d = 2e-3
     path = tmp_path / "traj.csv"
     with open(path, "w") as fh:
         fh.write("t_s,id,x_m,y_m\n")

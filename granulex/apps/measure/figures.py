@@ -7,6 +7,8 @@ thesis's molecular-dynamics data are not available; the synthetic sequences take
 
 from __future__ import annotations
 
+import json
+import sys
 import tempfile
 from pathlib import Path
 
@@ -277,3 +279,33 @@ def draw_from_results(results: dict, out) -> list:
             globals()[func](path, cases=results[key])
             paths.append(path)
     return paths
+
+
+def main(argv=None) -> int:
+    """``python -m granulex.apps.measure.figures WORK [--docs DIR] [6.2 6.3 6.4 6.6]``: run the
+    studies (sequences under WORK), collect them in DIR/validation.json (kept across runs) and
+    draw Figs. 6.2-6.6 into DIR (default WORK)."""
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="python -m granulex.apps.measure.figures", description=main.__doc__)
+    ap.add_argument("work")
+    ap.add_argument("--docs")
+    ap.add_argument("studies", nargs="*", default=["6.2", "6.3", "6.4", "6.6"])
+    args = ap.parse_intermixed_args(argv)
+    work, docs = Path(args.work), Path(args.docs or args.work)
+    docs.mkdir(parents=True, exist_ok=True)
+    path = docs / "validation.json"
+    results = json.loads(path.read_text()) if path.is_file() else {}
+    from .studies import STUDIES
+
+    for key in args.studies:
+        print(f"study {key} …", file=sys.stderr, flush=True)
+        results.update(STUDIES[key](work, quiet=False))
+        path.write_text(json.dumps(results, indent=1))
+    for name in draw_from_results(results, docs):
+        print(f"wrote {name}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

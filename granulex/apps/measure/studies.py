@@ -12,15 +12,14 @@ tracks it (:func:`~granulex.apps.measure.track.track`), and compares
   its u_x, T_xx and counted collision rate) with the measured p′; z-scores use the tracker's
   batch-means standard errors.
 
-``python -m granulex.apps.measure.studies OUT`` runs every study (≈ 15 minutes on 2 cores),
-writes OUT/validation.json and draws the figures into OUT (docs/measurement.md quotes them).
+``python -m granulex.apps.measure.figures WORK --docs docs/measurement`` runs every study
+(≈ 25 minutes on 2 cores), writes docs/measurement/validation.json and draws the figures
+(docs/measurement.md quotes them).
 """
 
 from __future__ import annotations
 
 import json
-import math
-import sys
 import tomllib
 from pathlib import Path
 
@@ -159,27 +158,3 @@ def study_fig_6_4(out, frames: int = 200, quiet: bool = True) -> dict:
 
 
 STUDIES = {"6.2": study_fig_6_2, "6.3": study_fig_6_3, "6.4": study_fig_6_4, "6.6": study_fig_6_6}
-
-
-def main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    out = Path(argv[0] if argv else "measurement-validation")
-    which = argv[1:] or list(STUDIES)
-    results = {}
-    path = out / "validation.json"
-    if path.is_file():
-        results = json.loads(path.read_text())
-    for key in which:
-        print(f"study {key} …", file=sys.stderr, flush=True)
-        results.update(STUDIES[key](out, quiet=False))
-        out.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(results, indent=1))
-    from .figures import draw_from_results
-
-    for name in draw_from_results(results, out):
-        print(f"wrote {name}", file=sys.stderr)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
