@@ -353,3 +353,31 @@ def test_combined_moments_against_the_whole_measurement_process():
     assert np.mean(keep) == pytest.approx(float(m.acceptance), abs=0.01)
     assert mx == pytest.approx(float(m.u_x), abs=0.02 * math.sqrt(T))
     assert Txx == pytest.approx(float(m.T_xx), rel=0.015)
+
+
+def test_closed_forms_6_8_to_6_12_are_rederived_by_sympy():
+    """(6.8)-(6.12) integrated anew by sympy over the square D (6.7) from (6.6), written
+    f = g(C_x) g(C_y) (1 - k C_x C_y) with g the 1-D Maxwellian (so every moment over D is a
+    sum of products of 1-D moments), and compared with the restored closed forms."""
+    import sympy as sp
+
+    c = sp.symbols("c", real=True)
+    T, Utr, k = sp.symbols("T U_tr k", positive=True)
+    u = sp.symbols("u", real=True)
+    g = sp.exp(-c**2 / (2 * T)) / sp.sqrt(2 * sp.pi * T)
+    X = [sp.integrate(c**n * g, (c, -(Utr + u), Utr - u)) for n in range(4)]  # moments of C_x over D
+    Y = [sp.integrate(c**n * g, (c, -Utr, Utr)) for n in range(4)]  # of C_y
+
+    def over_D(nx, ny):  # ∫∫_D C_x^nx C_y^ny f
+        return X[nx] * Y[ny] - k * X[nx + 1] * Y[ny + 1]
+
+    A = over_D(0, 0)
+    mx, my = over_D(1, 0) / A, over_D(0, 1) / A
+    derived = sp.lambdify((u, T, Utr, k), [A, u + mx, my, over_D(2, 0) / A - mx**2, over_D(0, 2) / A - my**2],
+                          "mpmath")
+    for uu, TT, UU, ds, G in [(0.5, 0.0064, 0.6, 0.05, 0.743), (-0.2, 0.01, 0.25, 0.2, 1.5), (0.1, 0.02, 0.4, 0.0, 1.0)]:
+        kk = float(E.shear_coefficient(TT, ds, G))
+        m = E.rectangle_window(uu, TT, UU, ds, G)
+        got = [float(v) for v in derived(uu, TT, UU, kk)]
+        assert got == pytest.approx([float(m.acceptance), float(m.u_x), float(m.u_y), float(m.T_xx), float(m.T_yy)],
+                                    rel=1e-9, abs=1e-15)

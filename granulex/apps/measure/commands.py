@@ -69,7 +69,7 @@ def add_arguments(name: str, p) -> None:
         p.add_argument("--rescan-every", default="1", help="search only near tracked spheres, all of the image every "
                                                            "K frames (default 1: every frame)")
         p.add_argument("--refine", default="fit", help="fit (sub-pixel circle fit) or none (whole-pixel centres)")
-        p.add_argument("--match-threshold", default="0.6", help="fraction of an outline that must coincide (0.6)")
+        p.add_argument("--match-threshold", default="0.75", help="fraction of an outline that must coincide (0.75)")
         p.add_argument("--overlay-frame", help="frame drawn in overlay.png (default the last)")
     else:
         raise ValueError(name)
@@ -134,8 +134,9 @@ def measure_command(args) -> int:
     out = Path(args.out) if args.out else Path("granulex-out") / (Path(str(args.source)).stem + "-measured")
     m.write(out)
     c = m.columns
+    U_tr = cam.tracking_limit * m.profile.diameter * cam.frame_rate
     print(f"{m.profile.title or args.source}: F/F0 = {cam.frame_rate / m.profile.F0:.4g}, d/p = "
-          f"{m.profile.diameter / cam.pixel_size:.4g}, U_tr = L_tr F = {cam.tracking_limit * m.profile.diameter * cam.frame_rate:.4g} m/s")
+          f"{m.profile.diameter / cam.pixel_size:.4g}, U_tr = L_tr F = {U_tr:.4g} m/s")
     print("  y/H     u_x/U true  measured   T_xx/U² true  measured  (error)   tracked  α")
     for k in range(len(c["y_over_H"])):
         err = c["T_xx_measured_over_U2"][k] / c["T_xx_true_over_U2"][k] - 1.0

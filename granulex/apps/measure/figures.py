@@ -170,7 +170,7 @@ def figure_6_2(path, frames: int = 200, work=None, cases=None):
 
 # ------------------------------------------------------------------ Fig. 6.3
 def figure_6_3(path, frames: int = 200, work=None, cases=None):
-    """Fig. 6.3: the pixel error. (a) ΔT_xx/T_xx across the cell for d/p = 17 … 50 with
+    """Fig. 6.3: the pixel error. (a) ΔT_xx/T_xx across the cell for d/p = 25, 34, 50 with
     whole-pixel centres (symbols: tracked minus true variance of the same links) against
     (6.20) (lines); (b) the measured ΔT over (pF)²/6 against d/p, whole-pixel and sub-pixel."""
     from .studies import study_fig_6_3
@@ -181,7 +181,7 @@ def figure_6_3(path, frames: int = 200, work=None, cases=None):
             cases = study_fig_6_3(work or tmp, frames=frames, quiet=False)["fig_6_3"]
     fig, axes = plt.subplots(1, 2, figsize=(8.8, 4.0))
     ratios = {"none": [], "fit": []}
-    for (name, case), colour in zip(cases.items(), np.repeat(["tab:blue", "tab:green", "tab:orange", "tab:red"], 2)):
+    for (name, case), colour in zip(cases.items(), np.repeat(["tab:blue", "tab:orange", "tab:red"], 2)):
         dp = case["settings"]["diameter_px"]
         refine = case["settings"]["refine"]
         b = case["links"]["by_strip"]

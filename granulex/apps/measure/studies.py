@@ -131,12 +131,13 @@ def study_fig_6_2(out, frames: int = 200, quiet: bool = True) -> dict:
 
 
 def study_fig_6_3(out, frames: int = 200, quiet: bool = True) -> dict:
-    """Pixel size: the cell of Fig. 6.2 at F/F₀ = 1.85 (Fig. 6.3's lower rate), d/p = 17, 25,
-    34 and 50, tracked with whole-pixel centres and with the sub-pixel fit; the pixel error
-    is the tracked minus the true variance of the same links, against (6.20)."""
+    """Pixel size: the cell of Fig. 6.2 at F/F₀ = 1.85 (Fig. 6.3's lower rate), d/p = 25, 34
+    and 50, tracked with whole-pixel centres and with the sub-pixel fit; the pixel error is
+    the tracked minus the true variance of the same links, against (6.20). (At d/p = 17 the
+    tracker fails: docs/measurement.md.)"""
     prof = flow(FIG62)
     cases = {}
-    for dp in (17.0, 25.0, 34.0, 50.0):
+    for dp in (25.0, 34.0, 50.0):
         for refine in ("none", "fit"):
             cases[f"d/p={dp:g} {refine}"] = run_case(prof, Path(out) / f"fig_6_3_dp{dp:g}", frames=frames,
                                                      diameter_px=dp, F_over_F0=1.85, tracking_limit=0.45,

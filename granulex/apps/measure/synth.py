@@ -304,9 +304,8 @@ class SolutionSource:
 class TrajectorySource:
     """Particle trajectories from a CSV (t_s, id, x_m, y_m[, z_m]) at the frame times."""
 
-    def __init__(self, path, spec: ImageSpec, diameter: float):
-        self.spec, self.d = spec, diameter
-        self.data = read_trajectories(path, diameter)
+    def __init__(self, data, spec: ImageSpec):
+        self.spec, self.data = spec, data  # (t, id, xyz) of read_trajectories
 
     def frames(self, n_frames: int):
         t, ids, xyz = self.data
@@ -399,16 +398,16 @@ def synthesize(source, out_dir, *, frames: int, frame_rate="1000/s", pixel_size=
         height = int(math.ceil((xyz[:, 1].max() - xyz[:, 1].min() + d) / p))
         width = width or int(math.ceil((xyz[:, 0].max() - xyz[:, 0].min() + d) / p))
         spec = ImageSpec(p, F, width, height, x_left, y_top, noise, blur)
-        src = TrajectorySource(source, spec, d)
         U, H = None, None
     else:
         height = int(math.ceil((profile.H + d) / p))
         spec = ImageSpec(p, F, width or 400, height, d, profile.H + 0.5 * d, noise, blur)
-        src = SolutionSource(profile, spec, rng, opt.choice("--collisions", collisions, COLLISION_MODES))
         U, H = profile.U, profile.H
     if spec.width * spec.height > 4096 * 4096:
         raise SceneError("--pixel-size", p, f"a pixel size giving at most 4096 × 4096 pixels (this gives "
                                             f"{spec.width} × {spec.height})")
+    src = TrajectorySource((t, ids, xyz), spec) if trajectories else \
+        SolutionSource(profile, spec, rng, opt.choice("--collisions", collisions, COLLISION_MODES))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     R = 0.5 * d / p

@@ -67,7 +67,7 @@ class TrackerSettings:
     canny_sigma: float = 1.2
     low_threshold: float = 0.2
     high_threshold: float = 0.4
-    match_threshold: float = 0.6
+    match_threshold: float = 0.75
     separation: float = 0.85
     refine: str = "fit"
     rescan_every: int = 1
@@ -335,7 +335,7 @@ def _camera(folder, pixel_size, frame_rate, shape):
 
 
 def track(frames_dir, out_dir, *, diameter_px, tracking_limit, linker="nearest", strip=None, pixel_size=None,
-          frame_rate=None, rescan_every=1, refine="fit", match_threshold=0.6, overlay_frame=None,
+          frame_rate=None, rescan_every=1, refine="fit", match_threshold=0.75, overlay_frame=None,
           quiet: bool = False) -> TrackResult:
     """Track the spheres of the frames in ``frames_dir`` (see the module docstring) and
     write tracks.csv, strips.csv, summary.json and overlay.png (like Fig. 6.1(c)) to ``out_dir``.
@@ -442,7 +442,8 @@ def track(frames_dir, out_dir, *, diameter_px, tracking_limit, linker="nearest",
                "detections_per_frame": counts["detections"] / len(paths), "trajectories": n_tracks,
                "velocity_samples": counts["links"], "full_scans": counts["full_scans"],
                "mean_trajectory_length_frames": (counts["detections"] / n_tracks) if n_tracks else 0.0,
-               "edge_radius_px": detect.edge_radius, "pixel_size_m": p, "frame_rate_per_s": F, "U_m_per_s": U, "H_m": H, "strip_px": width_px,
+               "edge_radius_px": detect.edge_radius, "pixel_size_m": p, "frame_rate_per_s": F, "U_m_per_s": U,
+               "H_m": H, "strip_px": width_px,
                "seconds": elapsed, "frames_per_second_processed": len(paths) / elapsed if elapsed else None}
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     if "coords" in overlay:
