@@ -22,7 +22,7 @@ from granulex.apps.cli import main  # noqa: E402
 from granulex.apps.measure.synth import synthesize  # noqa: E402
 from granulex.apps.measure.track import frame_paths, read_frames, track  # noqa: E402
 from granulex.apps.measure.validate import compare_detections, compare_links  # noqa: E402
-from granulex.core.errors import SceneError  # noqa: E402
+from granulex.core.errors import OptionError  # noqa: E402
 
 FRAMES = 20
 
@@ -174,14 +174,14 @@ def test_trajectory_csv_source(tmp_path):
 def test_bad_frames_directories_are_one_line_errors(tmp_path, capsys):
     empty = tmp_path / "empty"
     empty.mkdir()
-    with pytest.raises(SceneError) as err:
+    with pytest.raises(OptionError) as err:
         track(empty, tmp_path / "o", diameter_px=34, tracking_limit=0.25, quiet=True)
     assert err.value.field == "FRAMES_DIR"
     mixed = tmp_path / "mixed"
     mixed.mkdir()
     Image.fromarray(np.zeros((40, 50), np.uint8)).save(mixed / "a.png")
     Image.fromarray(np.zeros((41, 50), np.uint8)).save(mixed / "b.png")
-    with pytest.raises(SceneError) as err:
+    with pytest.raises(OptionError) as err:
         track(mixed, tmp_path / "o", diameter_px=34, tracking_limit=0.25, quiet=True)
     assert "one size" in err.value.expected and "b.png" in str(err.value.value)
     broken = tmp_path / "broken"

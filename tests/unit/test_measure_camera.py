@@ -11,7 +11,7 @@ from granulex.apps.cli import main
 from granulex.apps.measure import errors as E
 from granulex.apps.measure.camera import Camera, camera_window, measure_solution, predict
 from granulex.apps.measure.profile import FlowProfile
-from granulex.core.errors import SceneError
+from granulex.core.errors import OptionError
 
 FIG65 = dict(u_over_U=0.5, sqrtT_over_U=0.08, nu=0.3, tracking_limit=0.25)
 
@@ -59,7 +59,7 @@ def test_combined_criterion_bounds_the_error_of_everything_together():
 ])
 def test_camera_window_rejects_bad_input_naming_the_field(kw, field):
     args = dict(FIG65, diameter_px=34, **kw)
-    with pytest.raises(SceneError) as err:
+    with pytest.raises(OptionError) as err:
         camera_window(**args)
     assert err.value.field == field
 
@@ -157,7 +157,7 @@ def test_a_written_solution_is_a_source(tmp_path):
     a.write(tmp_path / "again")
     c = FlowProfile.load(tmp_path / "again")
     np.testing.assert_allclose(c.u_over_U, a.u_over_U, rtol=1e-11)
-    with pytest.raises(SceneError) as err:
+    with pytest.raises(OptionError) as err:
         FlowProfile.load(tmp_path / "nothing here")
     assert err.value.field == "SOURCE"
 
@@ -169,7 +169,7 @@ def test_predict_reads_quantities_and_is_the_one_strip_camera():
     assert out["dT_xx_strip"].to("m^2/s^2").magnitude == pytest.approx((50 * 1e-3) ** 2 / 12, rel=1e-6)
     assert out["alpha"] == pytest.approx(float(E.collision_frequency(0.3, 0.0064, 2e-3)) / 1000)
     assert out["u_x"].to("m/s").magnitude < 0.4 and out["T_xx"].to("m^2/s^2").magnitude < 0.0064
-    with pytest.raises(SceneError) as err:
+    with pytest.raises(OptionError) as err:
         predict(u_x="0.4 m/s", granular_temperature="0.0064 m^2/s^2", nu=0.3, diameter="2 mm", frame_rate="1000",
                 pixel_size="0.049 mm", tracking_limit=0.25)
     assert err.value.field == "frame_rate" and "unit" in err.value.expected

@@ -11,5 +11,5 @@
 - :mod:`.validate` detections and strip statistics against the truth of a synthetic sequence.
 
 ``synth`` and ``track`` need the optional extra: ``pip install "granulex[measure]"``
-(scikit-image, trackpy, tqdm). docs/measurement.md describes the whole and its validation.
+(scikit-image, trackpy). docs/measurement.md describes the whole and its validation.
 """

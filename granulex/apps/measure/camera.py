@@ -22,7 +22,7 @@ from attrs import asdict, define, field
 from attrs import evolve as attrs_evolve
 from scipy import optimize
 
-from ...core.errors import SceneError
+from ...core.errors import OptionError
 from . import errors as E
 from . import options as opt
 from .profile import FlowProfile
@@ -107,9 +107,9 @@ def camera_window(*, u_over_U, sqrtT_over_U, nu, diameter_px, tracking_limit, to
     Rates where α = f_coll/F ≥ 1 are outside the collision theory and never admissible.
     ``speed`` and ``diameter`` (quantities, e.g. "0.8 m/s", "2 mm") add frames per second.
     """
-    u = float(np.real(opt.units.number("u_over_U", u_over_U, what="u_x/U")))
+    u = opt.number("u_over_U", u_over_U, "u_x/U, a number")
     w = opt.positive("sqrtT_over_U", sqrtT_over_U, "√T/U")
-    nu = opt.units.number("nu", nu, low=0.0, high=0.64, low_open=True, high_open=True, what="a volume fraction")
+    nu = opt.volume_fraction("nu", nu)
     dp = opt.positive("diameter_px", diameter_px, "the sphere diameter in pixels")
     L = opt.positive("tracking_limit", tracking_limit, "the tracking limit L_tr/d")
     tol = opt.fraction("tolerance", tolerance, "a relative tolerance in (0, 1)")
@@ -117,7 +117,7 @@ def camera_window(*, u_over_U, sqrtT_over_U, nu, diameter_px, tracking_limit, to
     criterion = opt.choice("criterion", criterion, CRITERIA)
     F0 = None
     if (speed is None) != (diameter is None):
-        raise SceneError("speed" if speed is None else "diameter", None, "both the speed and the diameter (or neither)")
+        raise OptionError("speed" if speed is None else "diameter", None, "both the speed and the diameter (or neither)")
     if speed is not None:
         F0 = 2.0 * opt.velocity("speed", speed) / opt.length("diameter", diameter)
     G = float(E.radial_G(nu, radial_distribution))
@@ -319,7 +319,7 @@ def measure_solution(source, camera: Camera, *, frames: int | None = None, view_
     d, U = profile.diameter, profile.U
     width = cam.strip or d
     if width > profile.H:
-        raise SceneError("strip", width, f"a strip no wider than the flow ({profile.H:.4g} m)")
+        raise OptionError("strip", width, f"a strip no wider than the flow ({profile.H:.4g} m)")
     edges = strip_edges(profile, width)
     x, w = E.gauss_legendre(_NODES_PER_STRIP)
     lo, hi = edges[:-1, None], edges[1:, None]
@@ -412,7 +412,7 @@ def predict(*, u_x, granular_temperature, nu, diameter, frame_rate, pixel_size, 
     u = float(units.quantity("u_x", u_x, "[length] / [time]").magnitude)
     T = opt.quantity("granular_temperature", granular_temperature, units.GRANULAR_TEMPERATURE,
                      "a positive granular temperature with its unit, e.g. '0.0064 m^2/s^2'")
-    nu = units.number("nu", nu, low=0.0, high=0.64, low_open=True, high_open=True, what="a volume fraction")
+    nu = opt.volume_fraction("nu", nu)
     d = opt.length("diameter", diameter)
     gamma = float(units.quantity("shear_rate", shear_rate, "1 / [time]").magnitude)
     cam = Camera.from_options(frame_rate=frame_rate, pixel_size=pixel_size, tracking_limit=tracking_limit, strip=strip,

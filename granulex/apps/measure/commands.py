@@ -1,7 +1,7 @@
 """The measurement commands of ``granulex``: camera-window, measure, synth, track (Chapter 6).
 
 Each handler reads its options (all given as text, read here so that a bad value is one
-SceneError naming the option: exit code 2), runs, prints a short report and returns 0.
+OptionError naming the option: exit code 2), runs, prints a short report and returns 0.
 ``add_arguments(name, parser)`` declares the options of each command for granulex.apps.cli.
 """
 
@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ...core.errors import SceneError
+from ...core.errors import OptionError
+from ..paths import output_directory
 from . import options as opt
 
 
@@ -90,12 +91,12 @@ def camera_window_command(args) -> int:
               criterion=opt.choice("--criterion", args.criterion, ("each", "combined")))
     if args.source is not None:
         if args.y_over_H is None:
-            raise SceneError("--y-over-H", None, "the point of SOURCE where the state is taken, y/H in [0, 1]")
+            raise OptionError("--y-over-H", None, "the point of SOURCE where the state is taken, y/H in [0, 1]")
         for name in ("u_over_U", "sqrtT_over_U", "nu"):
             if getattr(args, name) is not None:
-                raise SceneError(f"--{name.replace('_', '-')}", getattr(args, name), "no state with SOURCE "
+                raise OptionError(f"--{name.replace('_', '-')}", getattr(args, name), "no state with SOURCE "
                                                                                     "(it comes from the solution)")
-        y = opt.units.number("--y-over-H", args.y_over_H, low=0.0, high=1.0, what="y/H in [0, 1]")
+        y = opt.number("--y-over-H", args.y_over_H, "y/H", low=0.0, high=1.0)
         prof = FlowProfile.load(args.source)
         u, T, nu, _ = prof.at(y * prof.H)
         state = dict(u_over_U=float(u) / prof.U, sqrtT_over_U=float(np.sqrt(T)) / prof.U, nu=float(nu))
@@ -105,12 +106,11 @@ def camera_window_command(args) -> int:
     else:
         missing = [f"--{n.replace('_', '-')}" for n in ("u_over_U", "sqrtT_over_U", "nu") if getattr(args, n) is None]
         if missing:
-            raise SceneError(missing[0], None, "a state: --u-over-U, --sqrtT-over-U and --nu, or a SOURCE and "
+            raise OptionError(missing[0], None, "a state: --u-over-U, --sqrtT-over-U and --nu, or a SOURCE and "
                                                "--y-over-H")
-        state = dict(u_over_U=opt.units.number("--u-over-U", args.u_over_U, what="u_x/U, a number"),
+        state = dict(u_over_U=opt.number("--u-over-U", args.u_over_U, "u_x/U, a number"),
                      sqrtT_over_U=opt.positive("--sqrtT-over-U", args.sqrtT_over_U, "√T/U"),
-                     nu=opt.units.number("--nu", args.nu, low=0.0, high=0.64, low_open=True, high_open=True,
-                                         what="a volume fraction"))
+                     nu=opt.volume_fraction("--nu", args.nu))
         speed = None if args.speed is None else f"{opt.velocity('--speed', args.speed)!r} m/s"
         diameter = None if args.diameter is None else f"{opt.length('--diameter', args.diameter)!r} m"
         r = camera_window(**state, speed=speed, diameter=diameter, **kw)
@@ -130,8 +130,8 @@ def measure_command(args) -> int:
     frames = None if args.frames is None else opt.count("--frames", args.frames, "the number of frames")
     view = None if args.view_width is None else opt.length("--view-width", args.view_width)
     points = None if args.points is None else opt.count("--points", args.points, "grid intervals", minimum=4)
+    out = output_directory("--out", args.out or Path("granulex-out") / (Path(str(args.source)).stem + "-measured"))
     m = measure_solution(args.source, cam, frames=frames, view_width=view, points=points)
-    out = Path(args.out) if args.out else Path("granulex-out") / (Path(str(args.source)).stem + "-measured")
     m.write(out)
     c = m.columns
     U_tr = cam.tracking_limit * m.profile.diameter * cam.frame_rate
@@ -153,7 +153,8 @@ def synth_command(args) -> int:
     from .synth import synthesize
 
     points = None if args.points is None else opt.count("--points", args.points, "grid intervals", minimum=4)
-    cam = synthesize(args.source, args.out, frames=args.frames, frame_rate=args.frame_rate, pixel_size=args.pixel_size,
+    cam = synthesize(args.source, output_directory("--out", args.out), frames=args.frames, frame_rate=args.frame_rate,
+                     pixel_size=args.pixel_size,
                      diameter_px=args.diameter_px, width_px=args.width_px, noise=args.noise, blur=args.blur,
                      seed=args.seed, collisions=args.collisions, diameter=args.diameter, points=points,
                      quiet=_quiet(args))
@@ -169,7 +170,8 @@ def track_command(args) -> int:
     from .track import track
     from .validate import compare_detections
 
-    r = track(args.frames_dir, args.out, diameter_px=args.diameter_px, tracking_limit=args.tracking_limit,
+    r = track(args.frames_dir, output_directory("--out", args.out), diameter_px=args.diameter_px,
+              tracking_limit=args.tracking_limit,
               linker=args.linker, strip=args.strip, pixel_size=args.pixel_size, frame_rate=args.frame_rate,
               rescan_every=args.rescan_every, refine=args.refine, match_threshold=args.match_threshold,
               overlay_frame=args.overlay_frame, quiet=_quiet(args))

@@ -282,19 +282,23 @@ def draw_from_results(results: dict, out) -> list:
 
 
 def main(argv=None) -> int:
-    """``python -m granulex.apps.measure.figures WORK [--docs DIR] [6.2 6.3 6.4 6.6]``: run the
-    studies (sequences under WORK), collect them in DIR/validation.json (kept across runs) and
-    draw Figs. 6.2-6.6 into DIR (default WORK)."""
+    """``python -m granulex.apps.measure.figures WORK [--json FILE] [--figures DIR] [6.2 6.3 6.4 6.6]``:
+    run the studies (their sequences under WORK), collect them in FILE (default
+    WORK/validation.json; studies not run are kept from it) and draw Figs. 6.2-6.6 from it into
+    DIR (default WORK). docs/measurement.md quotes docs/measurement_validation.json."""
     import argparse
 
     ap = argparse.ArgumentParser(prog="python -m granulex.apps.measure.figures", description=main.__doc__)
     ap.add_argument("work")
-    ap.add_argument("--docs")
+    ap.add_argument("--json")
+    ap.add_argument("--figures")
     ap.add_argument("studies", nargs="*", default=["6.2", "6.3", "6.4", "6.6"])
     args = ap.parse_intermixed_args(argv)
-    work, docs = Path(args.work), Path(args.docs or args.work)
-    docs.mkdir(parents=True, exist_ok=True)
-    path = docs / "validation.json"
+    work = Path(args.work)
+    path = Path(args.json) if args.json else work / "validation.json"
+    figures = Path(args.figures) if args.figures else work
+    for folder in (path.parent, figures):
+        folder.mkdir(parents=True, exist_ok=True)
     results = json.loads(path.read_text()) if path.is_file() else {}
     from .studies import STUDIES
 
@@ -302,7 +306,7 @@ def main(argv=None) -> int:
         print(f"study {key} …", file=sys.stderr, flush=True)
         results.update(STUDIES[key](work, quiet=False))
         path.write_text(json.dumps(results, indent=1))
-    for name in draw_from_results(results, docs):
+    for name in draw_from_results(results, figures):
         print(f"wrote {name}", file=sys.stderr)
     return 0
 

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 from attrs import define
 
-from ...core.errors import SceneError
+from ...core.errors import OptionError
 from . import errors as E
 
 
@@ -42,7 +42,7 @@ class FlowProfile:
     @classmethod
     def from_solution(cls, sol, source: str = "") -> FlowProfile:
         s = sol.scales
-        return cls(sol.title, np.asarray(sol.x_over_H, float), np.asarray(sol.u_over_U, float),
+        return cls(sol.title, np.asarray(sol.y_over_H, float), np.asarray(sol.u_over_U, float),
                    np.asarray(sol.sqrtT_over_U, float), np.asarray(sol.nu, float), float(s["sigma_m"]),
                    float(s["U_m_per_s"]), float(sol.H_over_sigma * s["sigma_m"]),
                    sol.closures.get("radial_distribution", "carnahan_starling_torquato"), source)
@@ -59,10 +59,10 @@ class FlowProfile:
             scales = summary["scales"]
             d, U, H = float(scales["sigma_m"]), float(scales["U_m_per_s"]), float(summary["H_over_sigma"])
         except (OSError, KeyError, ValueError, TypeError) as err:
-            raise SceneError(field, str(folder), "a scene, or a solution directory with profiles.csv and "
+            raise OptionError(field, str(folder), "a scene, or a solution directory with profiles.csv and "
                                                  f"summary.json as granulex run writes them ({err})") from None
         if len(rows) < 2:
-            raise SceneError(field, str(folder), "a solution with at least two nodes in profiles.csv")
+            raise OptionError(field, str(folder), "a solution with at least two nodes in profiles.csv")
         rd = summary.get("closures", {}).get("radial_distribution", "carnahan_starling_torquato")
         return cls(summary.get("title", ""), cols["y_over_H"], cols["u_over_U"], cols["sqrtT_over_U"], cols["nu"],
                    d, U, H * d, rd, str(folder))
@@ -71,7 +71,7 @@ class FlowProfile:
     def load(cls, source, field: str = "SOURCE", points: int | None = None) -> FlowProfile:
         """A Solution, a written solution directory, or a scene (bundled example name or TOML
         path), solved on ``points`` intervals (default: the scene's)."""
-        if hasattr(source, "scales") and hasattr(source, "x_over_H"):
+        if hasattr(source, "scales") and hasattr(source, "y_over_H"):
             return cls.from_solution(source)
         path = Path(str(source))
         if path.is_dir():
@@ -81,7 +81,7 @@ class FlowProfile:
         from ...io.scene import load_scene
 
         if not path.is_file() and str(source) not in example_names():
-            raise SceneError(field, str(source), "a bundled example (granulex examples), a scene file or a "
+            raise OptionError(field, str(source), "a bundled example (granulex examples), a scene file or a "
                                                  "solution directory (profiles.csv, summary.json)")
         return cls.from_solution(solve(load_scene(str(source)), n=points), source=str(source))
 

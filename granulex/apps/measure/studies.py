@@ -12,9 +12,8 @@ tracks it (:func:`~granulex.apps.measure.track.track`), and compares
   its u_x, T_xx and counted collision rate) with the measured p′; z-scores use the tracker's
   batch-means standard errors.
 
-``python -m granulex.apps.measure.figures WORK --docs docs/measurement`` runs every study
-(≈ 25 minutes on 2 cores), writes docs/measurement/validation.json and draws the figures
-(docs/measurement.md quotes them).
+``python -m granulex.apps.measure.figures WORK --json docs/measurement_validation.json`` runs
+every study (≈ 25 minutes on 2 cores) and collects the numbers docs/measurement.md quotes.
 """
 
 from __future__ import annotations

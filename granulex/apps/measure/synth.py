@@ -29,13 +29,12 @@ from __future__ import annotations
 import csv
 import json
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
 from attrs import define
 
-from ...core.errors import SceneError
+from ...core.errors import OptionError
 from . import errors as E
 from . import options as opt
 from .profile import FlowProfile
@@ -213,7 +212,7 @@ class SolutionSource:
             np.add.at(self.pos, pairs[:, 0], push)
             np.add.at(self.pos, pairs[:, 1], -push)
             self._confine()
-        raise SceneError("SOURCE", self.profile.source, "a flow whose volume fraction lets the spheres of the "
+        raise OptionError("SOURCE", self.profile.source, "a flow whose volume fraction lets the spheres of the "
                                                         "synthetic sample be placed without overlap (ν ≲ 0.5)")
 
     def _collide(self):
@@ -337,10 +336,10 @@ def read_trajectories(path, diameter: float):
         with open(path, newline="") as fh:
             rows = list(csv.DictReader(fh))
     except OSError as err:
-        raise SceneError("SOURCE", str(path), f"a readable CSV of trajectories ({err.strerror})") from None
+        raise OptionError("SOURCE", str(path), f"a readable CSV of trajectories ({err.strerror})") from None
     need = ("t_s", "id", "x_m", "y_m")
     if not rows or any(k not in rows[0] for k in need):
-        raise SceneError("SOURCE", str(path), "a CSV of trajectories with columns t_s, id, x_m, y_m (and z_m, the "
+        raise OptionError("SOURCE", str(path), "a CSV of trajectories with columns t_s, id, x_m, y_m (and z_m, the "
                                               "depth of the centre behind the window)")
     try:
         t = np.array([float(r["t_s"]) for r in rows])
@@ -348,7 +347,7 @@ def read_trajectories(path, diameter: float):
         z = [float(r["z_m"]) if r.get("z_m") not in (None, "") else 0.5 * diameter for r in rows]
         xyz = np.column_stack([[float(r["x_m"]) for r in rows], [float(r["y_m"]) for r in rows], z])
     except ValueError as err:
-        raise SceneError("SOURCE", str(path), f"numbers in every row of t_s, id, x_m, y_m, z_m ({err})") from None
+        raise OptionError("SOURCE", str(path), f"numbers in every row of t_s, id, x_m, y_m, z_m ({err})") from None
     return t, ids, xyz
 
 
@@ -369,9 +368,7 @@ def synthesize(source, out_dir, *, frames: int, frame_rate="1000/s", pixel_size=
     "none" (see :class:`SolutionSource`); ``diameter`` (a length) is
     needed for a trajectory CSV. Returns the camera description written to camera.json.
     """
-    opt.require_extra("tqdm")
     from PIL import Image
-    from tqdm import tqdm
 
     frames = opt.count("--frames", frames, "the number of frames")
     F = opt.frame_rate("--frame-rate", frame_rate)
@@ -381,14 +378,14 @@ def synthesize(source, out_dir, *, frames: int, frame_rate="1000/s", pixel_size=
     trajectories = str(source).lower().endswith(".csv")
     if trajectories:
         if diameter is None:
-            raise SceneError("--diameter", None, "the sphere diameter with its unit (e.g. '2 mm') for a trajectory CSV")
+            raise OptionError("--diameter", None, "the sphere diameter with its unit (e.g. '2 mm') for a trajectory CSV")
         d = opt.length("--diameter", diameter)
         profile = None
     else:
         profile = source if isinstance(source, FlowProfile) else FlowProfile.load(source, points=points)
         d = profile.diameter
     if pixel_size is not None and diameter_px is not None:
-        raise SceneError("--pixel-size", pixel_size, "either --pixel-size or --diameter-px, not both")
+        raise OptionError("--pixel-size", pixel_size, "either --pixel-size or --diameter-px, not both")
     p = opt.length("--pixel-size", pixel_size) if pixel_size is not None else \
         d / opt.positive("--diameter-px", 34 if diameter_px is None else diameter_px, "pixels per sphere diameter")
     rng = np.random.default_rng(opt.count("--seed", seed, "a random seed", minimum=0))
@@ -404,7 +401,7 @@ def synthesize(source, out_dir, *, frames: int, frame_rate="1000/s", pixel_size=
         spec = ImageSpec(p, F, width or 400, height, d, profile.H + 0.5 * d, noise, blur)
         U, H = profile.U, profile.H
     if spec.width * spec.height > 4096 * 4096:
-        raise SceneError("--pixel-size", p, f"a pixel size giving at most 4096 × 4096 pixels (this gives "
+        raise OptionError("--pixel-size", p, f"a pixel size giving at most 4096 × 4096 pixels (this gives "
                                             f"{spec.width} × {spec.height})")
     src = TrajectorySource((t, ids, xyz), spec) if trajectories else \
         SolutionSource(profile, spec, rng, opt.choice("--collisions", collisions, COLLISION_MODES))
@@ -424,9 +421,9 @@ def synthesize(source, out_dir, *, frames: int, frame_rate="1000/s", pixel_size=
     with open(out / "truth.csv", "w", newline="") as fh:
         wr = csv.writer(fh)
         wr.writerow(TRUTH_COLUMNS)
-        bar = tqdm(src.frames(frames), total=frames, desc="synth: rendering", unit="frame", file=sys.stderr,
-                   disable=quiet, mininterval=0.5)
-        for k, (t, ids, pos, vel, coll) in enumerate(bar):
+        sequence = src.frames(frames)
+        for k in opt.progress(frames, "synth: rendering", quiet):
+            t, ids, pos, vel, coll = next(sequence)
             cols, rows = spec.to_pixels(pos[:, 0], pos[:, 1])
             near = (cols > -R - 1) & (cols < spec.width + R) & (rows > -R - 1) & (rows < spec.height + R)
             cols, rows, zd = cols[near], rows[near], pos[near, 2] / d

@@ -36,14 +36,13 @@ import collections
 import csv
 import json
 import math
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 from attrs import asdict, define
 
-from ...core.errors import SceneError
+from ...core.errors import OptionError
 from . import errors as E
 from . import options as opt
 
@@ -85,10 +84,10 @@ class TrackerSettings:
 def frame_paths(folder, field: str = "FRAMES_DIR") -> list[Path]:
     folder = Path(folder)
     if not folder.is_dir():
-        raise SceneError(field, str(folder), "a directory of image frames (PNG, TIFF)")
+        raise OptionError(field, str(folder), "a directory of image frames (PNG, TIFF)")
     paths = sorted(p for p in folder.iterdir() if p.suffix.lower() in IMAGE_SUFFIXES)
     if not paths:
-        raise SceneError(field, str(folder), "a directory with at least one image frame (PNG, TIFF, BMP, JPEG)")
+        raise OptionError(field, str(folder), "a directory with at least one image frame (PNG, TIFF, BMP, JPEG)")
     return paths
 
 
@@ -102,11 +101,11 @@ def read_frames(paths, field: str = "FRAMES_DIR"):
             with Image.open(p) as im:
                 img = np.asarray(im.convert("F") if im.mode not in ("L", "I;16", "I") else im, dtype=float)
         except (OSError, UnidentifiedImageError, ValueError) as err:
-            raise SceneError(field, str(p), f"a readable image ({type(err).__name__}: {err})") from None
+            raise OptionError(field, str(p), f"a readable image ({type(err).__name__}: {err})") from None
         if shape is None:
             shape = img.shape
         elif img.shape != shape:
-            raise SceneError(field, str(p), f"frames of one size: {p.name} is {img.shape[1]} × {img.shape[0]} pixels, "
+            raise OptionError(field, str(p), f"frames of one size: {p.name} is {img.shape[1]} × {img.shape[0]} pixels, "
                                             f"the first frame {shape[1]} × {shape[0]}")
         yield img
 
@@ -325,7 +324,7 @@ def _camera(folder, pixel_size, frame_rate, shape):
         try:
             cam = json.loads(path.read_text())
         except ValueError as err:
-            raise SceneError("FRAMES_DIR", str(path), f"a camera.json as granulex synth writes it ({err})") from None
+            raise OptionError("FRAMES_DIR", str(path), f"a camera.json as granulex synth writes it ({err})") from None
     if pixel_size is not None:
         cam["pixel_size_m"] = opt.length("--pixel-size", pixel_size)
     if frame_rate is not None:
@@ -343,8 +342,7 @@ def track(frames_dir, out_dir, *, diameter_px, tracking_limit, linker="nearest",
     ``strip`` is a length ("1 mm", needs the pixel size) or pixels ("30 px"); default one
     sphere diameter. ``overlay_frame`` (default the last) is the frame drawn in overlay.png.
     """
-    opt.require_extra("skimage", "tqdm", *(["trackpy"] if linker == "trackpy" else []))
-    from tqdm import tqdm
+    opt.require_extra("skimage", *(["trackpy"] if linker == "trackpy" else []))
 
     s = TrackerSettings(opt.positive("--diameter-px", diameter_px, "the sphere diameter in pixels"),
                         opt.positive("--tracking-limit", tracking_limit, "the tracking limit L_tr/d"),
@@ -354,7 +352,7 @@ def track(frames_dir, out_dir, *, diameter_px, tracking_limit, linker="nearest",
                         refine=opt.choice("--refine", refine, REFINES),
                         rescan_every=opt.count("--rescan-every", rescan_every, "frames between full rescans"))
     if s.diameter_px < 8:
-        raise SceneError("--diameter-px", diameter_px, "at least 8 pixels per sphere diameter")
+        raise OptionError("--diameter-px", diameter_px, "at least 8 pixels per sphere diameter")
     paths = frame_paths(frames_dir)
     first = next(read_frames(paths[:1]))
     cam = _camera(frames_dir, pixel_size, frame_rate, first.shape)
@@ -368,7 +366,7 @@ def track(frames_dir, out_dir, *, diameter_px, tracking_limit, linker="nearest",
         width_px = opt.positive("--strip", strip.strip()[:-2].strip(), "a strip width ('1 mm' or '30 px')")
     else:
         if p is None:
-            raise SceneError("--strip", strip, "a width in pixels ('30 px'), or give --pixel-size (or camera.json)")
+            raise OptionError("--strip", strip, "a width in pixels ('30 px'), or give --pixel-size (or camera.json)")
         width_px = opt.length("--strip", strip) / p
     if y_top is not None and p is not None and H is not None:
         y0_px = (0.0 - (y_top - height * p)) / p  # y = 0 in "y up" pixels from the image's bottom edge
@@ -391,8 +389,9 @@ def track(frames_dir, out_dir, *, diameter_px, tracking_limit, linker="nearest",
     t_start = time.perf_counter()
 
     def detections():
-        for k, img in enumerate(tqdm(read_frames(paths), total=len(paths), desc="track", unit="frame",
-                                     file=sys.stderr, disable=quiet, mininterval=0.5)):
+        frames = read_frames(paths)
+        for k in opt.progress(len(paths), "track", quiet):
+            img = next(frames)
             mask = None
             if s.rescan_every > 1 and k % s.rescan_every and live:
                 mask = _neighbourhood(img.shape, np.array(list(live.values())), s.radius + s.L_px + 3)
