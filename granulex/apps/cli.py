@@ -16,6 +16,7 @@ import warnings
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
+from ..core.tables import suggestion
 from ..core.errors import CaseCrash, ConvergenceError, GranulexError, InputError, OptionError, SceneError
 from ..io.api import positive_tolerance, solve
 from ..io.examples import example_names, example_path, example_summary
@@ -162,6 +163,8 @@ def _sweep(args) -> int:
                   f"ν̄ {s.nu_bar:.4f}, √T/U {s.sqrtT_over_U.min():.4g}-{s.sqrtT_over_U.max():.4g}")
         else:
             print(f"case {c.index}: {inputs}: {c.status}: {c.error}")
+        for warning in c.warnings:
+            print(f"  warning: {warning}")
     print(f"{len(result.solved)} of {len(result.cases)} cases solved; wrote {table}")
     if any(isinstance(c.error, CaseCrash) for c in result.cases):
         return 1
@@ -172,7 +175,8 @@ def _design(args) -> int:
     from .design.matrices import EXPERIMENTS, read_controls, run_matrix
 
     if args.experiment not in EXPERIMENTS:
-        raise OptionError("design", args.experiment, f"one of {', '.join(EXPERIMENTS)}")
+        raise OptionError("design", args.experiment, f"one of {', '.join(EXPERIMENTS)}"
+                                                     f"{suggestion(args.experiment, EXPERIMENTS)}")
     out = output_directory("--out", args.out or Path("granulex-out") / args.experiment, create=False)
     checkpoint = out / "cases" / "sweep-definition.json"
     if checkpoint.exists() and not args.resume:

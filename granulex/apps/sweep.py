@@ -36,6 +36,7 @@ import multiprocessing
 import os
 import pickle
 import traceback
+import warnings
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
@@ -63,6 +64,7 @@ class Case:
     parameters: dict
     solution: object = None
     error: GranulexError | None = None
+    warnings: tuple = ()  # every warning of the case (closure validity, tolerance), once each
 
     @property
     def status(self) -> str:
@@ -76,7 +78,7 @@ class Case:
     def row(self) -> dict:
         """The case as one flat row: the swept inputs, the status, and what the solution gives."""
         row = {"case": self.index, **self.parameters, "status": self.status,
-               "message": "" if self.error is None else str(self.error)}
+               "message": "" if self.error is None else str(self.error), "warnings": "; ".join(self.warnings)}
         sol = self.solution
         if sol is not None:
             row.update(residual=sol.residual, error_estimate=sol.error, nu_bar=sol.nu_bar,
@@ -266,14 +268,22 @@ def _inputs(parameters: dict) -> str:
 
 
 def _solve_case(table, source, solve_kwargs, index, parameters) -> Case:
-    """One case, wherever it runs: every way it can end is a Case."""
-    try:
-        built = Scene.from_dict(with_changes(table, parameters), source=f"{source} case {index}")
-        return Case(index, parameters, solution=solve(built, **solve_kwargs))
-    except GranulexError as err:  # bad input, no convergence: a result of the case
-        return Case(index, parameters, error=err)
-    except Exception as err:  # a bug shows in this case's row; the other cases go on
-        return Case(index, parameters, error=_crash(err, "raised"))
+    """One case, wherever it runs: every way it can end is a Case, with the warnings it raised
+    (kept in the case rather than printed by whichever process ran it)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", UserWarning)  # ClosureValidityWarning among them, once per case
+        try:
+            built = Scene.from_dict(with_changes(table, parameters), source=f"{source} case {index}")
+            sol = solve(built, **solve_kwargs)
+        except GranulexError as err:  # bad input, no convergence: a result of the case
+            return Case(index, parameters, error=err, warnings=_messages(caught))
+        except Exception as err:  # a bug shows in this case's row; the other cases go on
+            return Case(index, parameters, error=_crash(err, "raised"), warnings=_messages(caught))
+    return Case(index, parameters, solution=sol, warnings=_messages(caught, sol.warnings))
+
+
+def _messages(caught, first=()) -> tuple:
+    return tuple(dict.fromkeys([*first, *(str(w.message) for w in caught)]))
 
 
 def _crash(err: BaseException, how: str) -> CaseCrash:

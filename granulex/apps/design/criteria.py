@@ -35,6 +35,7 @@ from ...core.errors import MISSING, ClosureValidityWarning, SceneError
 from ...gas.families import reynolds_number
 from ...gas.phase import LUBRICATION_CUTOFF_COEFFICIENT, GasPhase
 from ...gas.simple_shear import SimpleShear, closure, simple_shear, stokes_number
+from ..measure import errors as measurement_errors
 
 SQRT_PI = math.sqrt(math.pi)
 
@@ -240,7 +241,7 @@ def collision_frequency(volume_fraction, fluctuation_velocity, diameter, *, radi
     nu, G = _G(volume_fraction, radial_distribution)
     w = _si("fluctuation_velocity", fluctuation_velocity, VELOCITY, sign="nonnegative")
     s = _si("diameter", diameter, LENGTH)
-    return _quantity(24.0 / SQRT_PI * G * w / s, "1/s")
+    return _quantity(measurement_errors.collision_frequency(nu, w**2, s, G=G), "1/s")
 
 
 def local_stokes_number(volume_fraction, fluctuation_velocity, *, diameter, particle_density, gas,

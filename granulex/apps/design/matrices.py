@@ -116,13 +116,15 @@ class Cell:
     gap: float  # H [m]
     effective_restitution: float
     r0: float  # radius of the inner flow boundary [m]
+    nu_c: float  # the radial distribution's volume fraction at contact (random close packing)
 
     @classmethod
     def load(cls, name: str = CELL) -> "Cell":
         table, _ = scene_table(name)
         pb = problem_from_scene(Scene.from_dict(table, source=name))
         sigma = pb.scales["sigma_m"]
-        return cls(table, sigma, pb.scales["rho_s_kg_per_m3"], pb.H * sigma, pb.e_eff, pb.r0 * sigma)
+        return cls(table, sigma, pb.scales["rho_s_kg_per_m3"], pb.H * sigma, pb.e_eff, pb.r0 * sigma,
+                   pb.radial_distribution.nu_max)
 
     def gas(self, Pg_atm: float) -> GasPhase:
         return GasPhase.air(pressure=f"{Pg_atm!r} atm", temperature=GAS_TEMPERATURE)
@@ -142,6 +144,10 @@ class Cell:
         cols = sol.columns()
         r = self.r0 + cols["y_m"]
         return float(np.trapezoid(cols[column] * r, r) / np.trapezoid(r, r))
+
+
+#: A solved profile whose ν exceeds this fraction of ν_c has a nearly jammed layer (reported).
+JAMMED_FRACTION = 0.98
 
 
 # ------------------------------------------------------------------ F_min (Chapter 6)
@@ -164,7 +170,7 @@ def minimum_frame_rate(cell: Cell, sol, tolerance: float = FRAME_RATE_TOLERANCE,
     G = E.radial_G(nu)
     d = cell.diameter
     d_shear = d * np.gradient(u, cols["y_m"])  # d ∂u_x/∂y of (6.6)
-    f_coll = 24.0 / E.SQRT_PI * G * np.sqrt(T) / d  # (6.24) = (7.9)
+    f_coll = E.collision_frequency(nu, T, d, G=G)  # (6.24) = (7.9)
 
     def excess(log_F):
         F = math.exp(log_F)
@@ -201,11 +207,15 @@ def viscous_dissipation_row(cell: Cell, row: dict, case) -> dict:
     gas = cell.gas(row["Pg_atm"])
     U = cell.wall_speed(row["St"], gas)
     out = {**row, "Ui_cm_s": 100.0 * U / 2.0}
-    simple = cell.point(row["nu_bar"], U, gas)
-    out["sqrtT_simple_shear_cm_s"] = 100.0 * simple.sqrtT
-    if case.solution is None:
+    if case.solution is None:  # its controls may be no flow at all (ν̄ ≥ ν_c): no estimate either
         return {**out, "status": case.status, "message": str(case.error)}
+    out["sqrtT_simple_shear_cm_s"] = 100.0 * cell.point(row["nu_bar"], U, gas).sqrtT
     sol = case.solution
+    notes = list(case.warnings)
+    nu_max, nu_c = float(np.max(sol.nu)), cell.nu_c
+    if nu_max > JAMMED_FRACTION * nu_c:  # a solution of the equations, not of the flow they describe
+        notes.insert(0, f"ν reaches {nu_max:.4f} (ν_c = {nu_c:g}): a nearly jammed layer, outside the kinetic "
+                        "theory and the gas closures; another branch may exist at these controls")
     sqrtT = cell.cross_section_average(sol, "sqrtT_m_per_s")
     F_min = minimum_frame_rate(cell, sol)
     point = cell.point(row["nu_bar"], U, gas, fluctuation_velocity=sqrtT, frame_rate=F_min)
@@ -214,7 +224,7 @@ def viscous_dissipation_row(cell: Cell, row: dict, case) -> dict:
     out.update(sqrtT_cm_s=100.0 * sqrtT, Re_T=groups["Re_T"], St_local=groups["St_local"], St_cr=groups["St_cr"],
                F_min_fps=F_min, N_min=groups["N_images"],  # (7.15) at F = F_min
                t_microgravity_min_s=groups["t_microgravity_min"].to("s").magnitude, status="solved",
-               message="; ".join(dict.fromkeys(sol.warnings + list(evaluation.warnings))))
+               message="; ".join(dict.fromkeys(notes + list(evaluation.warnings))))
     out.update(evaluation.verdicts())
     return out
 
