@@ -46,9 +46,10 @@ class JenkinsRichman(TransportCoefficients):
     """Jenkins & Richman (1985) constitutive relations, Eqs. (3.6)-(3.10) with (3.13)-(3.15).
 
     In units of ρ_s, σ and w = √T, with ρ = ρ_s ν and G = ν g₀:
-    P = 4ρFGT (3.6), η = 8J/(5√π) ρσG T^½ (3.8), κ = 4M/√π ρσG T^½ (3.9),
-    γ = 24/√π (1 − e) ρ T^{3/2} G/σ (3.10). Valid to lowest order in 1 − e (slightly
-    inelastic spheres); the bulk viscosity (3.7) does not enter unidirectional flows.
+    P = 4ρFGT (3.6), λ = 8/(3√π) ρσG T^½ (3.7), η = 8J/(5√π) ρσG T^½ (3.8),
+    κ = 4M/√π ρσG T^½ (3.9), γ = 24/√π (1 − e) ρ T^{3/2} G/σ (3.10). Valid to lowest order in
+    1 − e (slightly inelastic spheres); the bulk viscosity (3.7) does not enter unidirectional
+    flows, only the developing ones of Chapter 5.
     """
 
     name: ClassVar[str] = "jenkins_richman"
@@ -63,6 +64,9 @@ class JenkinsRichman(TransportCoefficients):
 
     def conductivity(self, nu, G):
         return 4.0 * M(G) / SQRT_PI * nu * G
+
+    def bulk_viscosity(self, nu, G):
+        return 8.0 / (3.0 * SQRT_PI) * nu * G
 
     def dissipation(self, nu, G, e_eff):
         return 24.0 / SQRT_PI * (1.0 - e_eff) * nu * G

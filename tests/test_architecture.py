@@ -2,7 +2,7 @@
 
 Layers, each importing only those below it: core < physics < models < solvers < io < apps.
 The side branch granulex.symbolic / granulex.verification (sympy derivations, independent
-quadratures) sits on core and physics. Physics packs (granulex.gas, granulex.mixture) and
+quadratures) sits on core and physics. Physics packs (granulex.gas, granulex.mixture, granulex.development) and
 the plug-in packages (closures/ → granulex.closures, geometries/ → granulex.geometries) may
 use the layers, but no module of core, physics, models, solvers or io imports them, nor
 apps, nor the side branch, nor sympy.
@@ -21,7 +21,7 @@ PACKAGES = {"granulex": ROOT / "granulex", "granulex.closures": ROOT / "closures
 LAYERS = ("granulex.core", "granulex.physics", "granulex.models", "granulex.solvers", "granulex.io",
           "granulex.apps")
 SIDE = ("granulex.symbolic", "granulex.verification")
-PACKS = ("granulex.gas", "granulex.mixture", "granulex.closures", "granulex.geometries")
+PACKS = ("granulex.gas", "granulex.mixture", "granulex.development", "granulex.closures", "granulex.geometries")
 
 
 def _modules() -> dict[str, Path]:
@@ -133,7 +133,8 @@ def test_the_side_branch_sits_on_core_and_physics_only():
 def test_packs_and_plugins_never_import_apps_and_bundled_plugins_never_sympy():
     offenders = [f"{m} imports {t}" for m, targets in GRAPH.items() if _group(m) in PACKS for t in targets
                  if _group(t) == "granulex.apps"
-                 or (_group(m) in ("granulex.closures", "granulex.geometries", "granulex.gas", "granulex.mixture")
+                 or (_group(m) in ("granulex.closures", "granulex.geometries", "granulex.gas", "granulex.mixture",
+                                   "granulex.development")
                      and (t.split(".")[0] == "sympy" or _group(t) in SIDE))]
     assert offenders == []
 

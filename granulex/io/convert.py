@@ -38,6 +38,8 @@ def problem_from_scene(scene) -> FlowProblem:
     rd = closures["radial_distribution"]
     if f.mean_volume_fraction is not None:
         nu_bar = f.mean_volume_fraction
+    elif f.knudsen_number is None:  # a pack's part sets the loading: its nominal ν̄
+        nu_bar = next(part.loading for part in scene.parts.values() if part.loading is not None)
     else:
         # λ = σ/(6√π ν) as printed in §3.1.2 ("Flow at Knudsen number of O(1)"), Kn = λ/H
         nu_bar = 1.0 / (6.0 * math.sqrt(math.pi) * f.knudsen_number * H)

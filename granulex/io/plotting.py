@@ -13,24 +13,32 @@ def plot_solution(sol, path=None):
     import matplotlib.pyplot as plt
 
     two_d = "z_over_W" in sol.fields_2d
+    along = sol.coordinate != "y_over_H"  # profiles along the flow: drawn against the abscissa
     fig, axes = plt.subplots(2 if two_d else 1, 3, figsize=(10, 7.2 if two_d else 3.6), squeeze=False)
     y = sol.y_over_H
     U = sol.scales["U_m_per_s"]
     labels = ("$u/U$", "$T^{1/2}/U$", r"$\nu$")
-    physical = ("$u$ [m/s]", "$T^{1/2}$ [m/s]", None)  # velocities also in m/s, on the top axis
-    for ax, data, label, top in zip(axes[0], (sol.u_over_U, sol.sqrtT_over_U, sol.nu), labels, physical):
+    physical = ("$u$ [m/s]", "$T^{1/2}$ [m/s]", None)  # velocities also in m/s, on a second axis
+    for ax, data, label, second in zip(axes[0], (sol.u_over_U, sol.sqrtT_over_U, sol.nu), labels, physical):
+        draw = (lambda f, *a, **k: ax.plot(y, f, *a, **k)) if along else (lambda f, *a, **k: ax.plot(f, y, *a, **k))
         prefix = {"$u/U$": "u_", r"$\nu$": "nu_"}.get(label)
         others = {name: profile for name, profile in sol.profiles.items() if prefix and name.startswith(prefix)}
-        ax.plot(data, y, "k-", label=label + (" (total)" if label == r"$\nu$" else " (solid)"))
+        draw(data, "k-", label=label + (" (total)" if label == r"$\nu$" else " (solid)"))
         for name, profile in others.items():
-            ax.plot(profile, y, "--", label=name)
+            draw(profile, "--", label=name)
         if others:
             ax.legend(fontsize=7)
-        ax.set_xlabel(label + (" (side-wall average)" if two_d else ""))
-        ax.set_ylabel("$y/H$")
+        if along:
+            ax.set_xlabel("$" + sol.coordinate.replace("_over_", "/") + "$")
+            ax.set_ylabel(label)
+        else:
+            ax.set_xlabel(label + (" (side-wall average)" if two_d else ""))
+            ax.set_ylabel("$y/H$")
         ax.grid(alpha=0.3)
-        if top:
-            ax.secondary_xaxis("top", functions=(lambda v: v * U, lambda v: v / U)).set_xlabel(top, fontsize=8)
+        if second and along:
+            ax.secondary_yaxis("right", functions=(lambda v: v * U, lambda v: v / U)).set_ylabel(second, fontsize=8)
+        elif second:
+            ax.secondary_xaxis("top", functions=(lambda v: v * U, lambda v: v / U)).set_xlabel(second, fontsize=8)
     if two_d:
         f = sol.fields_2d
         for ax, key, label in zip(axes[1], ("u_over_U_2d", "sqrtT_over_U_2d", "nu_2d"), labels):

@@ -149,7 +149,8 @@ class Scene:
         geometry = gcls.from_table({k: v for k, v in gtable.items() if k != "type"}, "geometry")
         walls, velocities = _walls_from_table(require(d, "walls", "scene"), geometry, active, parts, reference)
 
-        flow = _flow_from_table(require(d, "flow", "scene"), active, inactive)
+        loads = any(parts[p.name].loading is not None for p in active)  # then [flow] may be left out
+        flow = _flow_from_table(d.get("flow", {}) if loads else require(d, "flow", "scene"), active, inactive, parts)
         closures = _closures_from_table(d.get("closures", {}), active, inactive, parts)
         effects = d.get("effects", {})
         check_keys(effects, ("exclude",), "effects")
@@ -209,21 +210,26 @@ def _not_without(key: str, value, pack) -> SceneError:
     return SceneError(key, value, f"no {key}: it belongs to {pack.title}, and the scene has no {tables} table")
 
 
-def _flow_from_table(t: dict, active, inactive) -> FlowSpec:
+def _flow_from_table(t: dict, active, inactive, parts) -> FlowSpec:
     owners = {k: p for p in inactive for k in p.flow_keys}
     for key in t if isinstance(t, dict) else ():
         if key in owners:
             raise _not_without(f"flow.{key}", t[key], owners[key])
     check_keys(t, FLOW_KEYS + tuple(k for p in active for k in p.flow_keys), "flow")
     has_nu, has_kn = "mean_volume_fraction" in t, "knudsen_number" in t
-    if has_nu == has_kn:
+    loaded_by = next((p for p in active if parts[p.name].loading is not None), None)
+    if loaded_by is not None:  # the pack's part sets the loading (e.g. a flow rate)
+        if has_nu or has_kn:
+            key = "mean_volume_fraction" if has_nu else "knudsen_number"
+            raise SceneError(f"flow.{key}", t[key], f"no loading in [flow]: the [{loaded_by.tables[0]}] table sets it")
+    elif has_nu == has_kn:
         raise SceneError("flow.mean_volume_fraction", t.get("mean_volume_fraction", MISSING),
                          "exactly one of flow.mean_volume_fraction and flow.knudsen_number")
     nu = kn = None
     if has_nu:
         nu = units.number("flow.mean_volume_fraction", t["mean_volume_fraction"], low=0, high=0.64, low_open=True,
                           high_open=True, what="a mean volume fraction")
-    else:
+    elif has_kn:
         kn = units.number("flow.knudsen_number", t["knudsen_number"], low=0, low_open=True, what="a Knudsen number")
     if "body_force" in t and "froude_number" in t:
         raise SceneError("flow.froude_number", t["froude_number"], "either flow.body_force or flow.froude_number")
@@ -241,8 +247,9 @@ def _flow_from_table(t: dict, active, inactive) -> FlowSpec:
 def _closures_from_table(given, active, inactive, parts) -> dict:
     """Closure names by family: the base flow's and the active packs' defaults, with the
     [closures] table's choices (a pack's options there are the pack's to read); a pack's keys
-    need the pack's tables."""
-    owners = {k: p for p in inactive for k in (*p.closure_families, *p.closure_options)}
+    need the pack's tables (or those of another active pack that shares the family)."""
+    shared = {k for p in active for k in (*p.closure_families, *p.closure_options)}
+    owners = {k: p for p in inactive for k in (*p.closure_families, *p.closure_options) if k not in shared}
     for key in given if isinstance(given, dict) else ():
         if key in owners:
             raise _not_without(f"closures.{key}", given[key], owners[key])

@@ -24,7 +24,7 @@ from ..models.base import profile_name
 from .plotting import plot_solution
 
 # dimensionless column -> (physical column, the scale it is multiplied by, unit)
-PHYSICAL = {"y_over_H": ("y_m", "H_m", "m"), "u_over_U": ("u_m_per_s", "U", "m/s"),
+PHYSICAL = {"y_over_H": ("y_m", "H_m", "m"), "x_over_sigma": ("x_m", "sigma_m", "m"), "u_over_U": ("u_m_per_s", "U", "m/s"),
             "sqrtT_over_U": ("sqrtT_m_per_s", "U", "m/s"), "P_over_rhosU2": ("P_Pa", "rho_U2", "Pa")}
 
 
@@ -71,11 +71,13 @@ def _versions() -> dict:
 
 @define(frozen=True, repr=False)
 class Solution:
-    """A converged, fully developed profile (dimensionless: lengths in σ, velocities in U,
-    stresses in ρ_s U²; ``scales`` turns them back into SI). ``y_over_H`` is the position
-    across the flow, from the boundary at x = 0 (the inner cylinder of an annulus). With a
-    requested ``rtol`` that the finest grid did not meet, ``tolerance_met`` is False and the
-    warnings say so."""
+    """A converged profile (dimensionless: lengths in σ, velocities in U, stresses in ρ_s U²;
+    ``scales`` turns them back into SI). ``y_over_H`` is the abscissa of the profiles: the
+    position across a fully developed flow, from the boundary at x = 0 (the inner cylinder of
+    an annulus), or what the model's summary names in ``coordinate`` (x/L along a developing
+    flow, docs/development.md); ``model_summary`` holds the entries the model adds to
+    summary.json. With a requested ``rtol`` that the finest grid did not meet,
+    ``tolerance_met`` is False and the warnings say so."""
 
     title: str
     y_over_H: np.ndarray
@@ -87,7 +89,7 @@ class Solution:
     walls: list
     energy_budget: dict
     active_effects: list
-    nu_bar_target: float
+    nu_bar_target: float | None  # None where the scene sets no mean loading (a given flow rate)
     nu_bar: float
     residual: float
     residual_history: list
@@ -106,6 +108,8 @@ class Solution:
     effect_reports: dict = field(factory=dict)  # what each effect reports (wall stresses, ...)
     rtol: float | None = None  # the requested discretisation error, if any
     tolerance_met: bool = True
+    coordinate: str = "y_over_H"  # the name of the abscissa column
+    model_summary: dict = field(factory=dict)  # entries the model adds to summary.json
 
     @classmethod
     def build(cls, scene, model, z, history, path, error, wall_time, iterations, rtol=None):
@@ -140,7 +144,9 @@ class Solution:
             warnings.append(f"rtol = {rtol:g} was not met: the estimated error is {max(error.values()):.3g} on "
                             f"{model.grid[0]} intervals, the finest grid tried")
         scales = dict(pb.scales)
-        walls = [_with_physical_units(w, P, scales) for w, P in zip(out["walls"], (out["P"][0], out["P"][-1]))]
+        # the normal stress on each wall: P at its node, or what the model gives (a track's mean)
+        wall_P = out.get("wall_pressures", (out["P"][0], out["P"][-1]))
+        walls = [_with_physical_units(w, P, scales) for w, P in zip(out["walls"], wall_P)]
         provenance = {"versions": dict(_versions()), "scene": scene.source if scene else "",
                       "walls": [w.describe() for w in pb.walls],
                       "side_walls": [w.describe() for w in pb.side_walls],
@@ -150,12 +156,14 @@ class Solution:
             title=scene.title if scene else "",
             y_over_H=out["x_over_H"], r_over_sigma=out["r_over_sigma"],
             u_over_U=out["u"], sqrtT_over_U=out["w"], nu=out["nu"], pressure=out["P"], walls=walls,
-            energy_budget=out["budget"], active_effects=model.active_effects, nu_bar_target=pb.nu_bar,
+            energy_budget=out["budget"], active_effects=model.active_effects,
+            nu_bar_target=out.get("nu_bar_target", pb.nu_bar),
             nu_bar=out["nu_bar"], residual=out["residual"], residual_history=list(history), iterations=iterations,
             error_estimate=error, wall_time_s=wall_time, n=model.grid[0], H_over_sigma=pb.H,
             scales=scales, closures=closures, continuation_path=list(path), warnings=warnings,
             provenance=provenance, fields_2d=extra if two_d else {}, profiles=profiles,
-            effect_reports=_jsonable(out.get("effects", {})), rtol=rtol, tolerance_met=tolerance_met)
+            effect_reports=_jsonable(out.get("effects", {})), rtol=rtol, tolerance_met=tolerance_met,
+            coordinate=out.get("coordinate", "y_over_H"), model_summary=_jsonable(out.get("summary", {})))
 
     def __repr__(self):
         return (f"Solution({self.title or 'untitled'!r}: {self.provenance.get('model', '')} on {self.n} intervals, "
@@ -187,7 +195,8 @@ class Solution:
 
     def _scale(self, which: str) -> float:
         U = self.scales["U_m_per_s"]
-        return {"H_m": self.H_m, "U": U, "rho_U2": self.scales["rho_s_kg_per_m3"] * U**2}[which]
+        return {"H_m": self.H_m, "sigma_m": self.scales["sigma_m"], "U": U,
+                "rho_U2": self.scales["rho_s_kg_per_m3"] * U**2}[which]
 
     @property
     def energy_budget_W_per_m2(self) -> dict:
@@ -198,6 +207,7 @@ class Solution:
     def summary(self) -> dict:
         return {
             "title": self.title,
+            "coordinate": self.coordinate,
             "active_effects": self.active_effects,
             "nu_bar_target": self.nu_bar_target,
             "nu_bar": self.nu_bar,
@@ -222,14 +232,16 @@ class Solution:
             "effects": self.effect_reports,
             "scales": self.scales,
             "provenance": self.provenance,
+            **self.model_summary,
         }
 
     # ------------------------------------------------------------------ output
     def columns(self) -> dict:
-        """The profiles by column name: dimensionless (y/H, ν, u/U, √T/U, P/(ρ_s U²), and the
-        profiles the effects add), then the same in physical units (y [m], u, √T and further
+        """The profiles by column name: dimensionless (the abscissa, y/H across a fully developed
+        flow or the one the model's summary names, ν, u/U, √T/U, P/(ρ_s U²), and the profiles
+        the effects add), then the same in physical units (y [m], u, √T and further
         velocities [m/s], T [m²/s²], P [Pa]); the unit is in each name."""
-        cols = {"y_over_H": self.y_over_H}
+        cols = {self.coordinate: self.y_over_H}
         if self.r_over_sigma is not None:
             cols["r_over_sigma"] = self.r_over_sigma
         cols.update(nu=self.nu, u_over_U=self.u_over_U, sqrtT_over_U=self.sqrtT_over_U,
@@ -261,7 +273,10 @@ class Solution:
         "granulex[xarray]"``)."""
         xr = _xarray()
         cols, units = self.columns(), self.units()
-        coords = {"y_over_H": ("node", self.y_over_H, {"units": "1"}), "y_m": ("node", cols["y_m"], {"units": "m"})}
+        coords = {self.coordinate: ("node", self.y_over_H, {"units": "1"})}
+        for physical in ("y_m", "x_m"):  # the abscissa in metres, across or along the flow
+            if physical in cols:
+                coords[physical] = ("node", cols[physical], {"units": "m"})
         data = {k: ("node", np.asarray(v), {"units": units[k]}) for k, v in cols.items() if k not in coords}
         attrs = {"title": self.title, "model": self.provenance.get("model", ""), "nu_bar": self.nu_bar,
                  "H_over_sigma": self.H_over_sigma, "grid_intervals": self.n, "residual": self.residual,

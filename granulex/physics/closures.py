@@ -75,7 +75,8 @@ class TransportCoefficients(Closure):
     With lengths in σ, velocities in U, and stresses in ρ_s U², for volume fraction ν,
     G = ν g₀ and fluctuation velocity w = √T:
     pressure P/(ρ_s T), viscosity η/(ρ_s σ w), conductivity κ/(ρ_s σ w),
-    and collisional dissipation γ σ/(ρ_s w³).
+    and collisional dissipation γ σ/(ρ_s w³). The bulk viscosity λ/(ρ_s σ w) is optional: only
+    flows that are not unidirectional need it (the flow development of Chapter 5).
     """
 
     family: ClassVar[str] = "transport"
@@ -91,6 +92,10 @@ class TransportCoefficients(Closure):
 
     @abc.abstractmethod
     def dissipation(self, nu, G, e_eff): ...
+
+    def bulk_viscosity(self, nu, G):
+        """λ/(ρ_s σ w); a closure that does not give it cannot be used where ∇·u ≠ 0."""
+        raise NotImplementedError(f"the transport closure '{self.name}' gives no bulk viscosity")
 
     def seed_volume_fraction(self, p_over_T, nu_max):
         """A first guess of ν for a given P/(ρ_s T), refined by Newton in the model."""

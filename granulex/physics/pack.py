@@ -22,10 +22,17 @@ from typing import ClassVar
 class ScenePart(abc.ABC):
     """What a pack read from a scene, in SI units. ``reference_phase`` is the phase that sets
     the length and density scales and the restitution of the base flow when the scene has
-    no [particles] table (a binary mixture's reference constituent), else None."""
+    no [particles] table (a binary mixture's reference constituent), else None.
+    ``loading`` is a nominal mean volume fraction when the part sets the loading of the flow
+    in place of flow.mean_volume_fraction (a developing section given its flow rate), else
+    None; the [flow] table then gives no loading."""
 
     @property
     def reference_phase(self):
+        return None
+
+    @property
+    def loading(self) -> float | None:
         return None
 
 
