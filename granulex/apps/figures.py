@@ -179,6 +179,154 @@ def mixture_figure(path, number: str, points: int = 64):
     return sols
 
 
+DEVELOPMENT_FIGURES = {  # thesis figure -> (what, layout, [(label, example, scene changes)])
+    "5.2": ("the straight section: the theory (5.14)-(5.16) and the two simpler theories", "straight",
+            [("(5.16)", "development_fig5_2", {}),
+             ("production = dissipation", "development_fig5_2", {"development.energy": "local_balance"}),
+             ("no working of the normal stress", "development_fig5_2",
+              {"development.energy": "no_normal_stress_work"})]),
+    "5.3": ("terms of the energy balance along the straight section of Fig. 5.2", "energy",
+            [("", "development_fig5_2", {})]),
+    "5.4": ("effect of the flat side walls", "straight",
+            [("µ_sw = 0, W = 8.85 mm", "development_fig5_2", {}),
+             ("µ_sw = 0.1, W = 8.85 mm", "development_fig5_4_frictional", {}),
+             ("µ_sw = 0.1, W = 36.86 mm", "development_fig5_4_wide", {})]),
+    "5.5": ("effect of the length of the straight section", "straight",
+            [("L/σ = 140", "development_fig5_2", {}), ("L/σ = 280", "development_fig5_5_L280", {}),
+             ("L/σ = 560", "development_fig5_5_L560", {})]),
+    "5.7": ("axisymmetric cell, two distributors: the co-flow body force", "cell",
+            [("Fr_θ,co = 0.00083", "development_fig5_7", {}),
+             ("Fr_θ,co = 0.00017", "development_fig5_7_fr0p00017", {})]),
+    "5.8": ("axisymmetric cell: the distributors' separation (Fr_θ,co = 0.00083)", "cell",
+            [("θ_D2 = π", "development_fig5_7", {}), ("θ_D2 = π/2", "development_fig5_8", {})]),
+    "5.9": ("axisymmetric cell: the boundaries' velocities (Fr_θ,co = 0.00083, θ_D2 = π)", "cell",
+            [("U_i = U, U_o = 0", "development_fig5_7", {}),
+             ("U_i = 0.75U, U_o = −0.25U", "development_fig5_9", {})]),
+    "5.10": ("race track, half of the cell (δ = 1/5.4)", "track",
+             [("smooth side walls", "development_fig5_10", {}),
+              ("µ_sw = 0.1", "development_fig5_10_frictional", {})]),
+    "5.11": ("gas–particle flow, two distributors, R_τ,exp = 0.008", "gas",
+             [("St = 400", "development_fig5_11", {}), ("St = 1000", "development_fig5_11_st1000", {})]),
+    "5.12": ("gas–particle flow: leaks (St = 400)", "leaks",
+             [("no leaks", "development_fig5_11", {}), ("L_l/R = 0.0688, δ_l/L_l = 0.0133", "development_fig5_12", {})]),
+    "5.13": ("gas–particle flow: the isokinetic region (St = 1000)", "gas",
+             [("three distributors", "development_fig5_13", {}), ("two distributors", "development_fig5_11_st1000", {})]),
+}
+
+
+def development_figure(path, number: str):
+    """Figs. 5.2-5.13: the developing flows of Chapter 5 from the bundled examples of each
+    figure (docs/development.md): ν, ū/U and √T/U along the track (x/L, or θ/π in the
+    axisymmetric cell), the energy terms of Fig. 5.3, and for the gas–particle flows the gas
+    pressure (P_g − P_D2)/(P_D1 − P_D2), the gas and solid velocities and, with leaks, the gas
+    flow rate Q*_g. A case that does not solve is named in the title. Returns {label:
+    Solution or the ConvergenceError}."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import warnings
+
+    import matplotlib.pyplot as plt
+
+    from ..core.errors import ClosureValidityWarning, ConvergenceError
+    from ..core.tables import with_changes
+    from ..io.api import solve
+    from ..io.scene import Scene, scene_table
+
+    what, layout, cases = DEVELOPMENT_FIGURES[number]
+    sols, failed = {}, []
+    for label, example, changes in cases:
+        table, source = scene_table(example)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", ClosureValidityWarning)  # the solution records them
+                sols[label] = solve(Scene.from_dict(with_changes(table, changes), source=source))
+        except ConvergenceError as err:
+            sols[label] = err
+            failed.append(label)
+    solved = {k: v for k, v in sols.items() if not isinstance(v, ConvergenceError)}
+
+    def abscissa(sol):
+        if "theta_over_pi" in sol.profiles:
+            return sol.profiles["theta_over_pi"], r"$\theta/\pi$"
+        return sol.x_over_H, "$x/L$"
+
+    styles = ("-", "--", "-.", ":")
+    if layout == "energy":
+        fig, ax = plt.subplots(figsize=(7.0, 4.0))
+        sol = next(iter(solved.values()))
+        x, xlabel = abscissa(sol)
+        fd = sol.model_summary["fully_developed_regions"]
+        gamma = sol.profiles["energy:collisional_dissipation"]
+        inside = np.zeros(len(x), dtype=bool)
+        for r in fd:
+            inside |= (x >= r["start_x_over_L"]) & (x <= r["end_x_over_L"])
+        scale = np.mean(np.abs(gamma[inside])) if inside.any() else np.median(np.abs(gamma))
+        walls = sum(v for k, v in sol.profiles.items() if k.startswith("energy:wall_flux:"))
+        terms = [("shear production", sol.profiles["energy:shear_production"], "k-", 1.0),
+                 ("heat flux through the bumpy walls", walls, "k-.", 1.0),
+                 ("working of the normal stress", sol.profiles["energy:normal_stress_working"], "k--", 1.0),
+                 ("inelastic dissipation", gamma, "k-", 2.2),
+                 ("conduction", sol.profiles["energy:conduction"], "b:", 1.0),
+                 ("convection", sol.profiles["energy:convection"], "g:", 1.0),
+                 ("side walls (flux and shear production)", sol.profiles["energy:side_wall_flux"]
+                  + sol.profiles["energy:side_wall_shear_production"], "r:", 1.0)]
+        inner = slice(1, -1)  # the end nodes hold the given temperatures, not a balance
+        for label, f, style, lw in terms:
+            ax.plot(x[inner], f[inner] / scale, style, lw=lw, label=label)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("term / |inelastic dissipation| (fully developed)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+        _save(fig, path, f"Fig. {number} conditions: {what}")
+        return sols
+    if layout == "leaks":
+        fig, axes = plt.subplots(3, 2, figsize=(9.0, 8.0), sharex=True)
+        keys = (("P_g_ratio", "$(P_g - P_{D2})/(P_{D1} - P_{D2})$"), ("Q_g", "$Q^*_g$"), ("u", r"$\bar u^*_s$"),
+                ("u_g_over_U", r"$\bar u^*_g$"), ("nu", r"$\nu$"), ("w", "$T^{*1/2}$"))
+        for k, (label, sol) in enumerate(solved.items()):
+            x, xlabel = abscissa(sol)
+            data = {"u": sol.u_over_U, "nu": sol.nu, "w": sol.sqrtT_over_U, **sol.profiles}
+            for ax, (key, name) in zip(axes.ravel(), keys):
+                ax.plot(x, data[key], "k" + styles[k], label=label)
+                ax.set_ylabel(name)
+                ax.grid(alpha=0.3)
+        for ax in axes[-1]:
+            ax.set_xlabel(xlabel)
+        axes[0, 0].legend(fontsize=7)
+    else:
+        rows = 3
+        fig, axes = plt.subplots(rows, 1, figsize=(6.4, 8.0), sharex=True)
+        for k, (label, sol) in enumerate(solved.items()):
+            x, xlabel = abscissa(sol)
+            ls = styles[k]
+            if layout == "gas":
+                axes[0].plot(x, sol.profiles["P_g_ratio"], "k" + ls, label=label)
+                axes[1].plot(x, sol.u_over_U, "k" + ls, label=f"solids, {label}")
+                axes[1].plot(x, sol.profiles["u_g_over_U"], "b" + ls, label=f"gas, {label}")
+                axes[2].plot(x, sol.nu, "k" + ls, label=f"ν, {label}")
+                axes[2].plot(x, sol.sqrtT_over_U, "r" + ls, label=f"√T*, {label}")
+            else:
+                for ax, f in zip(axes, (sol.nu, sol.u_over_U, sol.sqrtT_over_U)):
+                    ax.plot(x, f, "k" + ls, label=label)
+            if layout == "track":
+                for seg_end in np.cumsum([s["length_over_sigma"] for s in sol.model_summary["track"]["segments"]])[:-1]:
+                    for ax in axes:
+                        ax.axvline(seg_end / sol.model_summary["track"]["length_over_sigma"], color="0.5", ls="-.")
+        labels = (("$(P_g - P_{D2})/(P_{D1} - P_{D2})$", r"$\bar u^*_s$, $\bar u^*_g$", r"$\nu$, $T^{*1/2}$")
+                  if layout == "gas" else (r"$\nu$", r"$\bar u^*$", "$T^{*1/2}$"))
+        for ax, name in zip(axes, labels):
+            ax.set_ylabel(name)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+        axes[-1].set_xlabel(xlabel)
+    title = textwrap.fill(f"Fig. {number} conditions: {what}", 70)
+    if failed:
+        title += f"\nno steady state: {', '.join(failed)}"
+    _save(fig, path, title, fontsize=8)
+    return sols
+
+
 _APP = "granulex.apps.figures"  # the figures drawn by this module
 FIGURES = {
     "2.2": ("granulex.verification.bumpy_quadrature", "figure_2_2",
@@ -198,6 +346,8 @@ FIGURES = {
     "4.10": (_APP, "gas_figure", "gas-particle flow: effect of the mean volume fraction",
              {"number": "4.10"}),
     "4.11": (_APP, "gas_figure", "gas-particle flow: effect of the channel width", {"number": "4.11"}),
+    **{number: (_APP, "development_figure", f"flow development (Chapter 5): {what}", {"number": number})
+       for number, (what, _, _) in DEVELOPMENT_FIGURES.items()},
     "B.1": ("granulex.symbolic.flat_figures", "figure_B_1", "flat walls, Appendix B"),
     "B.2": ("granulex.symbolic.flat_figures", "figure_B_2", "flat walls, Appendix B"),
 }

@@ -64,6 +64,9 @@ from .regions import fully_developed_regions
 #: sticking and the small-slip branches of the flat wall's (2.88)-(2.89) for µ up to ~10
 SLIDING_SLIP = 100.0
 SECTION_INTERVALS = 32  # intervals across the fully developed cross section of each region
+#: curvature δ = H/R above which a solution warns that the first-order theory of §5.2 is
+#: stretched (the thesis's race track, δ = 1/5.4, already shows O(δ²) discrepancies)
+DELTA_WARNING = 0.25
 
 
 @dataclass(eq=False, slots=True, kw_only=True)
@@ -416,7 +419,7 @@ class StreamwiseModel(DiscreteModel):
         R_E, R_mom = R_E / (P * c["w"]), R_mom / P  # the (3.26) normalisation
         for j, end in zip(self.open_ends, (part.entrance, part.exit)):  # ν and T given at open ends
             lnT_e, lnP_e = self._end_state(end, j)
-            R_mom[..., j] = nodes[..., j, 1] - lnP_e
+            R_mom[..., j] = (nodes[..., j, 1] - nodes[..., j, 0]) - (lnP_e - lnT_e)  # ν, through P/T
             if not local:  # T is algebraic in the local-balance theory
                 R_E[..., j] = nodes[..., j, 0] - lnT_e
         rows = [R_E, R_mom]  # in the order of the unknowns they balance (ℓ, π)
@@ -761,6 +764,27 @@ class StreamwiseModel(DiscreteModel):
         fine = np.stack([np.interp(self.x, coarse.x, nodes[:, f], period=period) for f in range(self.nf)], axis=-1)
         return np.concatenate([self.pack(fine, glob), z_coarse[coarse.n_own:]])
 
+    # ------------------------------------------------------------------ diagnosis
+    def diagnosis(self, z) -> str:
+        """What stopped a solve that only this model can name: bends too tight for the first-
+        order theory, a region with no fully developed limit, a cross section that did not
+        converge."""
+        delta = float(np.max(self.interval_delta, initial=0.0))
+        if delta > DELTA_WARNING:
+            return (f"the bends' curvature δ = H/R = {delta:.3g} is beyond the first-order theory of §5.2 "
+                    "(5.21)-(5.26), which needs δ ≪ 1")
+        R = np.real(self.residual(z))
+        glob = R[self.N * self.nf:self.n_own]
+        for k, name in enumerate(self.region_names):
+            sl = self.section_slices[k]
+            if np.max(np.abs(R[sl])) > 1e-3:
+                return (f"the fully developed cross section of the region '{name}' (Chapter 3, at ν = "
+                        f"{float(np.real(self._section_inputs(np.real(self.split(z)[1]))[k][0])):.3f}) did not converge")
+            if np.max(np.abs(glob[self.iregion[k]:self.iregion[k] + 2])) > 1e-3:
+                return (f"the region '{name}' has no fully developed limit near the last iterate: its uniform "
+                        "momentum and energy balances (5.25)-(5.26) do not close")
+        return ""
+
     # ------------------------------------------------------------------ outputs
     def fields(self, z) -> dict:
         s = self.state(z)
@@ -773,24 +797,42 @@ class StreamwiseModel(DiscreteModel):
         """ū_g at the nodes: the mean of the two adjacent intervals' Q*_g/(1 − ν)."""
         return 0.5 * (s.Q_g + s.Q_g[..., self.left]) / (1.0 - s.nu)
 
-    def region_states(self, glob) -> list[dict]:
-        """The fully developed state of each region: where its flow goes on a long enough stretch."""
+    def region_states(self, z) -> list[dict]:
+        """Each region: its fully developed limit (where its flow goes on a long enough
+        stretch), how close the solution comes to it (the smallest, over the region's nodes,
+        of the largest relative departure of ν, √T and ū: a region develops fully when it is
+        within the tolerance), the shape of its profile and its fully developed cross section
+        (the depth-averaged flow of Chapter 3: its means)."""
+        glob = np.real(self.split(z)[1])
         F, u_sh, A = self._region_constants(glob)
         Q = glob[self.iQ] if self.iQ is not None else self.part.flow_rate
+        f = self.fields(z)
         out = []
         for k, region in enumerate(self.part.regions):
+            nodes = np.unique(np.concatenate([self.i0[self.interval_region == k], self.i1[self.interval_region == k]]))
+            nu_F, w_F, u_F = (float(np.real(v)) for v in (F["nu"][k], F["w"][k], Q / F["nu"][k]))
+            departure = np.max([np.abs(f["nu"][nodes] / nu_F - 1), np.abs(f["w"][nodes] / w_F - 1),
+                                np.abs(f["u"][nodes] / u_F - 1)], axis=0)
+            m, z_sec = self.section_models[k], np.real(z[self.section_slices[k]])
+            sec = m.fields(z_sec)
+            y = m.x / self.problem.H
             row = {"name": region.name, "kind": region.kind,
                    "length_over_L": float(self.region_length[k] / self.part.track_length),
-                   "nu_FD": float(np.real(F["nu"][k])), "sqrtT_FD_over_U": float(np.real(F["w"][k])),
-                   "u_FD_over_U": float(np.real(Q / F["nu"][k])), "u_sh_over_U": float(np.real(u_sh[k])),
-                   "A_over_U": float(np.real(A[k]))}
+                   "nu_FD": nu_F, "sqrtT_FD_over_U": w_F, "u_FD_over_U": u_F,
+                   "closest_approach": float(np.min(departure)),
+                   "develops_fully": bool(np.min(departure) <= self.part.tolerance),
+                   "u_sh_over_U": float(u_sh[k]), "A_over_U": float(A[k]),
+                   "cross_section": {"nu_bar": float(np.trapezoid(sec["nu"], y)),
+                                     "sqrtT_bar_over_U": float(np.trapezoid(sec["w"], y)),
+                                     "u_bar_over_U": float(np.trapezoid(sec["u"], y)),
+                                     "u_walls_over_U": [float(sec["u"][0]), float(sec["u"][-1])]}}
             if region.forcing[0] == "froude_number":
                 row["froude_number"] = region.forcing[1]
             elif region.forcing == ("balance",):
                 row["froude_number"] = float(np.real(glob[self.ibalance]))
                 row["froude_number_from"] = "Eq. (5.28)"
             else:
-                row["mean_pressure_force"] = float(self._forcing(np.real(glob), 1.0)[k][1])
+                row["mean_pressure_force"] = float(self._forcing(glob, 1.0)[k][1])
             out.append(row)
         return out
 
@@ -827,6 +869,10 @@ class StreamwiseModel(DiscreteModel):
         fd = fully_developed_regions(self.x, profiles, L, part.tolerance, self.length if self.periodic else None,
                                      self.node_region, self.region_names)
         notes = list(pb.radial_distribution.check_validity(nu=nu))
+        delta = float(np.max(self.interval_delta, initial=0.0))
+        if delta > DELTA_WARNING:
+            notes.append(f"the bends' curvature δ = H/R = {delta:.3g}: the theory treats centripetal accelerations "
+                         "to first order in δ (§5.2), expect errors of O(δ²)")
         if self.gas is not None:
             g = self.gas.groups
             notes += g.viscous_dissipation.check_validity(nu=nu, Re_T=g.rho_g * w / g.mu_g(pb.H), eps_m=g.eps_m)
@@ -834,7 +880,7 @@ class StreamwiseModel(DiscreteModel):
         notes = list(dict.fromkeys(notes))
         for note in notes:
             warnings.warn(note, ClosureValidityWarning, stacklevel=2)
-        summary = {"Q_star": Q, "fully_developed_regions": fd, "regions": self.region_states(np.real(kept["glob"])),
+        summary = {"Q_star": Q, "fully_developed_regions": fd, "regions": self.region_states(z),
                    "energy_theory": part.energy,
                    "track": {"periodic": self.periodic, "half_cell": part.half_cell, "length_over_sigma": L,
                              "solved_length_over_sigma": self.length,

@@ -162,6 +162,11 @@ class DiscreteModel(abc.ABC):
     def summarise(self, z) -> dict:
         """Profiles, wall quantities, budget and mean loading of a converged state."""
 
+    def diagnosis(self, z) -> str:
+        """The likely cause of a failed solve that only this model can name, read off the
+        last iterate z ("" to leave it to the generic diagnosis of the solve layer)."""
+        return ""
+
 
 def collect_extra_sources(model, s) -> dict:
     """The sources the model's evaluated effects put into the equations of the fields effects

@@ -11,6 +11,7 @@ def diagnose(model, z) -> str:
     """The likely cause of a failure, from the last iterate."""
     try:
         s = model.state(z)
+        specific = model.diagnosis(z)  # what only the model can name
     except Exception:  # diagnosing must never mask the original error
         return ""
     nu = np.real(s.nu).ravel()
@@ -23,7 +24,7 @@ def diagnose(model, z) -> str:
     if T[k] < 1e-3 * np.max(T):
         return (f"the granular temperature collapses at {model.locate(k)} (T_min/T_max = {T[k] / np.max(T):.1e}): "
                 "the walls and the shear supply too little fluctuation energy there")
-    return FALLBACK_HINT
+    return specific or FALLBACK_HINT
 
 
 def best_hint(model, *iterates) -> str:
