@@ -32,8 +32,10 @@ from .progress import note, steps
 FIELDS = ("u", "w", "nu")
 ONE_D = ("rectilinear_fig3_2", "symmetric_couette", "couette_fig3_5")
 # models without a baseline of Appendix C: the default solver alone (a binary mixture, §3.2;
-# a gas-grain flow, Chapter 4), each with its scene's model
-OTHER_MODELS_1D = ("binary_fig3_8", "gas_fig4_5")
+# a gas-grain flow, Chapter 4; the developing flows of Chapter 5 along a straight section, an
+# axisymmetric cell with distributors and a gas–particle cell, whose error is measured along
+# the track), each with its scene's model
+OTHER_MODELS_1D = ("binary_fig3_8", "gas_fig4_5", "development_fig5_2", "development_fig5_7", "development_fig5_11")
 TWO_D = ("cross_section_fig3_2",)
 TARGETS_1D = (1e-4, 1e-6)
 TARGETS_2D = (1e-3, 1e-4)

@@ -64,13 +64,16 @@ def fully_developed_regions(x, profiles: dict, length: float, tol: float, period
             continue
         idx = np.arange(a, b + 1) % n
         xs = x[a] + np.concatenate([[0.0], np.cumsum((np.diff(x[idx]) % period) if period else np.diff(x[idx]))])
+        if period is not None and len(idx) == n:  # the whole closed track
+            idx, xs = np.append(idx, idx[0]), np.append(xs, x[a] + period)
         span = xs[-1] - xs[0]
 
         def mean(f):
             return float(np.trapezoid(f[idx], xs) / span) if span > 0 else float(f[idx][0])
 
-        row = {"start_x_over_L": float(x[a] / length), "end_x_over_L": float(xs[-1] / length),
-               "length_over_L": float(span / length), "nodes": int(b - a + 1),
+        end = xs[-1] % period if period is not None and span < period else xs[-1]
+        row = {"start_x_over_L": float(x[a] / length), "end_x_over_L": float(end / length),
+               "length_over_L": float(span / length), "nodes": int(min(b - a + 1, n)),
                "nu_FD": mean(profiles["nu"]), "sqrtT_FD_over_U": mean(profiles["w"]),
                "u_FD_over_U": mean(profiles["u"])}
         if "u_g" in profiles:
