@@ -11,18 +11,11 @@ inner cylinder of an annulus) to the one at s = ½; u_sh = u(½) − u(−½) an
 
 Units: lengths in σ, velocities in U, stresses in ρ_s U² (λ, η in ρ_s σ U). All functions
 take numpy arrays (complex ones too: the Jacobian is built by complex-step differentiation).
+The profile itself, f(s) = u_sh s + (A/2)(s² − 1/12) + δ[u_sh(1/24 − s²/2) + (A/6)(s/4 − s³)],
+enters only through its wall values and the averages below.
 """
 
 from __future__ import annotations
-
-import numpy as np
-
-
-def profile(s, u_sh, A, delta):
-    """f(s) = u − ū of the fully developed profile, (5.21)-(5.22):
-    u_sh s + (A/2)(s² − 1/12) + δ[u_sh(1/24 − s²/2) + (A/6)(s/4 − s³)]; zero mean over s."""
-    return u_sh * s + 0.5 * A * (s**2 - 1.0 / 12.0) + delta * (u_sh * (1.0 / 24.0 - 0.5 * s**2)
-                                                               + A / 6.0 * (0.25 * s - s**3))
 
 
 def wall_velocities(u_sh, A, delta):

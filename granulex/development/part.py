@@ -26,7 +26,6 @@ from ..core.errors import SceneError
 from ..gas.families import FAMILIES as GAS_FAMILIES
 from ..gas.groups import GasGroups
 from ..physics.problem import ProblemPart
-from .scene import BALANCE
 
 
 @define(frozen=True)

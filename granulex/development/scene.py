@@ -164,7 +164,7 @@ def _distributors(rows) -> tuple:
         where = f"{prefix}[{k}]"
         check_keys(row, DISTRIBUTOR_KEYS, where)
         name = require(row, "name", where)
-        region = row.get("region", f"{name}-")
+        region = row.get("region", name)
         for key, value, seen in (("name", name, names), ("region", region, regions)):
             if not isinstance(value, str) or not value:
                 raise SceneError(f"{where}.{key}", value, "a non-empty name")

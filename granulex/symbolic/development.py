@@ -189,22 +189,20 @@ def straight_limit() -> dict:
                - nu_f * Fr / K_star * Lx**2 / H + Lx / H / K_star * sp.diff(P_, xs)
                - Lx**2 / H**2 * P_ / K_star * (s0 + s1 - 2 * H / W * mu_sw))
     # energy
-    ub_x = d_dx(Q / nu_f)
     side_production = (2 * mu_sw * P_) ** 2 / 12 / eta_  # τ_xz linear in z, ±µ_sw P at the walls (3.26)
     energy = (d_dx(kap_ * d_dx(T_f)) - sp.Rational(3, 2) * Q * d_dx(T_f) + at(terms["pressure_working"])
               + at(terms["normal_production"]) + at(terms["shear_production"])
               + P_ * w * (qi + qo) / H + 2 * P_ * w * qz / W + side_production - gamma_)
     derived_energy = energy * Lx**2 / kap_
     kap_star, eta_star = kap_ / H, eta_ / H
-    ub = Q / nu_f
     Tp = sp.diff(T_f, xs)
     printed_energy = (sp.diff(Tp, xs) + (sp.diff(kap_star, xs) - 3 * Lx / (2 * H) * Q) * Tp / kap_star
                       + Lx**2 / M * (5 * sp.pi * F**2 / (6 * J) * mu_sw**2 - 6 * (1 - e_eff)) * T_f
                       + Lx**2 / H**2 * (u_sh**2 + A**2 / 12) * eta_star / kap_star
                       + Lx**2 / H**2 * P_ * w / kap_star * (2 * H / W * qz + qi + qo)
-                      - Lx / H * P_ / kap_star * sp.diff(ub, xs)
-                      + 2 / (3 * M) * (1 + 4 * J / 5) * (1 + u_sh**2 / (12 * ub**2) + A**2 / (720 * ub**2))
-                      * sp.diff(ub, xs) ** 2)
+                      - Lx / H * P_ / kap_star * sp.diff(Q / nu_f, xs)
+                      + 2 / (3 * M) * (1 + 4 * J / 5) * (1 + (u_sh**2 / 12 + A**2 / 720) * (nu_f / Q) ** 2)
+                      * sp.diff(Q / nu_f, xs) ** 2)
     return {"momentum": _vanishes(derived - printed, (nu_f, T_f, G_f), xs),
             "energy": _vanishes(derived_energy - printed_energy, (nu_f, T_f, G_f), xs),
             "pressure_working": sp.simplify(terms["pressure_working"] + P * (-Q * nu_x / nu**2)),

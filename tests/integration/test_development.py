@@ -337,6 +337,16 @@ def test_a_gas_cell_needs_its_pressures():
     assert err.value.field == "development.distributors.D3.pressure"
 
 
+def test_a_gas_cell_takes_the_gas_packs_closures_by_name():
+    """The development pack shares the gas pack's closure families (§5.4) without a [gas] table."""
+    s = scene("development_fig5_11", {"closures.drag": "koch_sangani_carman", "closures.viscous_dissipation":
+                                      "sangani_stokes"})
+    assert s.closures["drag"] == "koch_sangani_carman" and s.closures["viscous_dissipation"] == "sangani_stokes"
+    with pytest.raises(SceneError) as err:
+        scene("development_fig5_11", {"closures.drag": "stokes_drag"})
+    assert err.value.field == "closures.drag"
+
+
 def test_the_cli_writes_the_streamwise_profiles_and_the_summary(tmp_path):
     from granulex.apps.cli import main
 

@@ -36,7 +36,6 @@ def test_the_hand_coded_terms_are_the_derived_ones():
     f = {k: sp.lambdify(args, terms[k]) for k in ("momentum_flux", "shear_production", "normal_production",
                                                  "pressure_working")}
     walls = sp.lambdify(args, terms["wall_velocities"])
-    profile = sp.lambdify((d.s, d.u_sh, d.A, d.delta), sum(d.parallel_profile()[k] * d.delta**k for k in (0, 1)))
     rng = np.random.default_rng(12)
     for _ in range(20):
         Q, n, p, l, e, nx, ush, A, dl, H = (rng.uniform(0.05, 0.6), rng.uniform(0.05, 0.6), rng.uniform(0.01, 1),
@@ -50,8 +49,6 @@ def test_the_hand_coded_terms_are_the_derived_ones():
                                                                                  rel=1e-12, abs=1e-300)
         assert av.pressure_working(p, Q, n, nx) == pytest.approx(f["pressure_working"](*a), rel=1e-12)
         assert np.allclose(av.wall_velocities(ush, A, dl), walls(*a), rtol=1e-12)
-        s = rng.uniform(-0.5, 0.5)
-        assert av.profile(s, ush, A, dl) == pytest.approx(profile(s, ush, A, dl), rel=1e-12, abs=1e-15)
 
 
 def test_the_wall_weights_are_the_radii_of_the_walls():
