@@ -495,13 +495,10 @@ class StreamwiseModel(DiscreteModel):
         f_F = np.stack([F["nu"][..., k] * value if kind == "froude" else value + 0.0 * F["nu"][..., k]
                         for k, (kind, value) in enumerate(forcing)], axis=-1)
         sec = self._section(F, ub_F, u_sh, A, delta)
-        _, (b0, b1) = av.wall_weights(delta)
         momentum = self._wall_force(sec, delta) + sec["F_side"] + f_F
-        energy = (av.shear_production(ub_F, F["eta"], pb.H, u_sh, A, delta) + sec["side_production"] - F["gamma"])
-        if self.gas is not None:
-            energy = energy - self._viscous_dissipation(F)
-        if part.energy != "local_balance":
-            energy = energy + (b0 * sec["Q"][0] + b1 * sec["Q"][1]) / pb.H + sec["q_side"]
+        # the energy sources at the uniform state (no gradients: no working of the normal stress)
+        gamma_vis = self._viscous_dissipation(F) if self.gas is not None else None
+        energy = sum(self._energy_terms(F, sec, ub_F, Q[..., None], 0.0 * ub_F, u_sh, A, delta, gamma_vis).values())
         k = self.iregion
         direct[..., k] = momentum * pb.H / F["P"]
         direct[..., k + 1] = energy * pb.H / (F["P"] * F["w"])

@@ -4,6 +4,7 @@ laws and the thesis's claims (issue "Flow development", Tests (physics))."""
 import json
 import tomllib
 import warnings
+from functools import lru_cache
 
 import numpy as np
 import pytest
@@ -20,10 +21,49 @@ def scene(name, changes=None, unset=()):
     return Scene.from_dict(with_changes(table, changes or {}, unset), source=source)
 
 
-def solve(name, changes=None, unset=(), **kw):
+@lru_cache(maxsize=None)
+def _solve(name, changes, unset, n):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", granulex.ClosureValidityWarning)
-        return granulex.solve(scene(name, changes, unset), **kw)
+        return granulex.solve(scene(name, dict(changes), unset), n=n)
+
+
+def solve(name, changes=None, unset=(), n=None):
+    """The solution of an example with changes (solved once per module)."""
+    return _solve(name, tuple(sorted((changes or {}).items())), tuple(unset), n)
+
+
+EXPECTED_EFFECTS = {  # the registered effects a development scene calls for (the model implements them all)
+    **{name: {"collisional_transport", "inelastic_dissipation", "side_walls"}
+       for name in ("development_fig5_2", "development_fig5_4_frictional", "development_fig5_4_wide",
+                    "development_fig5_5_L280", "development_fig5_5_L560", "development_fig5_7",
+                    "development_fig5_7_fr0p00017", "development_fig5_8", "development_fig5_9",
+                    "development_fig5_11", "development_fig5_11_st1000", "development_fig5_12",
+                    "development_fig5_13")},
+    **{name: {"collisional_transport", "inelastic_dissipation", "side_walls", "curvature"}
+       for name in ("development_fig5_10", "development_fig5_10_frictional")},
+}
+for _name in ("development_fig5_7", "development_fig5_7_fr0p00017", "development_fig5_8", "development_fig5_9",
+              "development_fig5_11", "development_fig5_11_st1000", "development_fig5_12", "development_fig5_13"):
+    EXPECTED_EFFECTS[_name] = EXPECTED_EFFECTS[_name] | {"curvature"}
+
+
+def test_every_development_example_is_listed():
+    assert {n for n in granulex.example_names() if n.startswith("development_")} == set(EXPECTED_EFFECTS)
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED_EFFECTS))
+def test_every_development_example_solves_to_its_contract(name):
+    """Each bundled development scene: its effects, the residual, 0 < ν < ν_c, ν̿ exact, a
+    closed budget, production a source and dissipation a sink, the discretisation error
+    estimate below 1e-3 on the scene's grid."""
+    sol = solve(name)
+    assert set(sol.active_effects) == EXPECTED_EFFECTS[name]
+    assert sol.residual <= 1e-10 and np.all((sol.nu > 0) & (sol.nu < 0.64)) and np.all(sol.sqrtT_over_U > 0)
+    assert sol.nu_bar == pytest.approx(sol.nu_bar_target, abs=1e-10)
+    assert sol.budget_closure < 1e-8
+    assert sol.energy_budget["shear_production"] > 0 > sol.energy_budget["collisional_dissipation"]
+    assert sol.error < 1e-3
 
 
 @pytest.fixture(scope="module")

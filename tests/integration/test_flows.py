@@ -39,11 +39,17 @@ EXPECTED_EFFECTS = {
 
 @pytest.fixture(scope="module")
 def solutions():
-    return {name: granulex.solve(granulex.load_scene(name)) for name in granulex.example_names()}
+    return {name: granulex.solve(granulex.load_scene(name)) for name in fully_developed_examples()}
+
+
+def fully_developed_examples():
+    """The bundled examples of the fully developed models (the developing flows of Chapter 5
+    are tested in tests/integration/test_development.py)."""
+    return [n for n in granulex.example_names() if not n.startswith("development_")]
 
 
 def test_every_bundled_example_has_an_expected_effect_set():
-    assert set(granulex.example_names()) == set(EXPECTED_EFFECTS)
+    assert set(fully_developed_examples()) == set(EXPECTED_EFFECTS)
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED_EFFECTS))
