@@ -269,7 +269,7 @@ def check_development_scene(scene) -> None:
     if part.distributors and (straight or track):
         raise SceneError("development.distributors", "[[development.distributors]]",
                          "no distributors: they are placed by angle in an axisymmetric cell (geometry 'annulus')")
-    if part.distributors and scene.flow.body_force or part.distributors and scene.flow.froude_number:
+    if part.distributors and (scene.flow.body_force or scene.flow.froude_number):
         raise SceneError("flow.body_force", scene.flow.body_force or scene.flow.froude_number,
                          "no uniform body force with distributors: give each region's force there")
     if part.gas is not None and scene.flow.mean_volume_fraction is None:
