@@ -249,7 +249,7 @@ def development_figure(path, number: str):
     def abscissa(sol):
         if "theta_over_pi" in sol.profiles:
             return sol.profiles["theta_over_pi"], r"$\theta/\pi$"
-        return sol.x_over_H, "$x/L$"
+        return sol.y_over_H, "$x/L$"
 
     styles = ("-", "--", "-.", ":")
     if layout == "energy":

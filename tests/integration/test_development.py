@@ -88,7 +88,7 @@ def region(sol, name):
 def cross_section_means(table, n=64):
     """ν̄, ū/U, √T̄/U (plain means over y) of the depth-averaged solution of Chapter 3."""
     sol = granulex.solve(Scene.from_dict(table), n=n)
-    y = sol.x_over_H
+    y = sol.y_over_H
     return (float(np.trapezoid(sol.nu, y)), float(np.trapezoid(sol.u_over_U, y)),
             float(np.sqrt(np.trapezoid(sol.sqrtT_over_U**2, y))))
 
@@ -293,7 +293,7 @@ def test_only_the_full_theory_captures_the_temperature_rise_before_the_exit(stra
     stress; the theory without it has no rise; production = dissipation solves too."""
     no_work = solve("development_fig5_2", {"development.energy": "no_normal_stress_work"})
     local = solve("development_fig5_2", {"development.energy": "local_balance"})
-    x = straight.x_over_H
+    x = straight.y_over_H
     plateau, end = (x > 0.5) & (x < 0.8), (x > 0.85) & (x < 0.99)
     rise = lambda s: np.max(s.sqrtT_over_U[end]) / np.mean(s.sqrtT_over_U[plateau])  # noqa: E731
     assert rise(straight) > 1.05
