@@ -204,6 +204,10 @@ def _bench(args) -> int:
         from .startup import startup
 
         return startup(out)
+    if args.matrices:
+        from .design.bench import matrices_bench
+
+        return matrices_bench(out, args.quick)
     from .bench import bench
 
     return bench(args.quick, out)
@@ -306,10 +310,12 @@ def build_parser() -> argparse.ArgumentParser:
                            **common)
     bench.add_argument("--quick", action="store_true", help="a reduced sweep (under a minute)")
     bench.add_argument("--startup", action="store_true", help="what starting granulex costs, in fresh processes")
+    bench.add_argument("--matrices", action="store_true", help="regenerating both Appendix E matrices, serial "
+                                                              "against 2 processes (--quick: 4 rows each)")
     bench.add_argument("--out", default="bench", help="output directory (default: bench/)")
     bench.set_defaults(func=_bench)
     design = sub.add_parser("design", help="the test matrices of Appendix E: viscous-dissipation (Table 1) or "
-                                           "viscous-drag", epilog=EPILOG, **common)
+                                           "viscous-drag (Tables 2-6)", epilog=EPILOG, **common)
     design.add_argument("experiment", metavar="EXPERIMENT", help="viscous-dissipation or viscous-drag")
     design.add_argument("--controls", metavar="FILE.csv", help="the control rows (default: a grid spanning the "
                                                                "thesis's ranges; docs/design.md)")

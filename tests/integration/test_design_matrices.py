@@ -2,6 +2,7 @@
 Table 1 recomputed by hand from the written solutions, failed rows, resuming."""
 
 import csv
+import json
 import math
 
 import numpy as np
@@ -140,3 +141,100 @@ def test_the_default_grid_spans_the_thesis_ranges():
     # the lowest pressure keeps ε_m = 9.76 λ_g/σ < 0.01, a continuum lubrication layer (4.4)
     mu, rho = air(min(r["Pg_atm"] for r in rows))
     assert 9.76 * 16 / 5 * mu / math.sqrt(2 * math.pi * 0.05 * 101325 * rho) / SIGMA < 0.01
+
+
+# ------------------------------------------------------------------ E.2: viscous drag
+DRAG = ("nu_bar_cell,St,R_tau,Pg_atm,Ui_cm_s,co_nu_FD,co_sqrtT_FD_cm_s,co_ug_cm_s,cf_nu_FD,cf_sqrtT_FD_cm_s,"
+        "cf_ug_cm_s").split(",")
+R_I, R_O = 0.210, 0.228  # the bump axes (E.2: R = (R_i + R_o)/2)
+
+
+@pytest.fixture(scope="module")
+def drag(tmp_path_factory):
+    """Fig. 5.11's pressure gradient at St = 100, a weaker one at St = 400 (its co-flow never
+    levels off), and R_τ → 0 (no gas circulation)."""
+    out = tmp_path_factory.mktemp("drag")
+    controls = write_controls(out / "controls.csv", ["0.3,100,0.008,1", "0.2,400,0.002,1", "0.3,100,1e-6,1"],
+                              header="nu_bar_cell,St,R_tau,Pg_atm")
+    code = main(["--quiet", "design", "viscous-drag", "--controls", str(controls), "--out", str(out / "m"),
+                 "--workers", "2"])
+    return code, out / "m", rows_of(out / "m" / "drag_details.csv")
+
+
+def case_summary(out, k):
+    return json.loads((out / "cases" / f"case_{k}" / "summary.json").read_text())
+
+
+def test_the_drag_table_has_exactly_the_appendix_columns_and_says_where_a_region_does_not_develop(drag):
+    code, out, details = drag
+    assert code == 0
+    with open(out / "drag.csv") as fh:
+        assert next(csv.reader(fh)) == DRAG
+    rows = rows_of(out / "drag.csv")
+    assert [r["R_tau"] for r in rows] == ["0.008", "0.002", "1e-06"]
+    assert all(rows[0][k] for k in DRAG)  # both regions of Fig. 5.11's gradient level off
+    assert all(rows[1][k] == "" for k in ("co_nu_FD", "co_sqrtT_FD_cm_s", "co_ug_cm_s")) and rows[1]["cf_nu_FD"]
+    assert "the co-flow region does not develop fully" in details[1]["message"]
+    assert "row 2 (solved): the co-flow region does not develop fully" in (out / "drag.md").read_text()
+
+
+@pytest.mark.parametrize("k", [0, 1])
+def test_the_controls_are_those_of_appendix_e2(drag, k):
+    """St = ρ_s σ² U_i/(18 µ_g H) with the inner wall's speed, the outer wall at rest, and
+    R_τ = ΔP_g/(πR)/(ρ_s σ (U_i/H)²) from the distributors' solved pressures."""
+    _, out, details = drag
+    row, s = details[k], case_summary(out, k)
+    mu, _ = air(float(row["Pg_atm"]))
+    inner, outer = (next(w for w in s["walls"] if w["name"] == n) for n in ("inner", "outer"))
+    assert outer["wall_speed_m_per_s"] == 0.0
+    U_i = inner["wall_speed_m_per_s"] * 210.0 / 212.0  # the rigid wall's speed at the flow boundary, r = 212 mm
+    assert float(row["Ui_cm_s"]) == pytest.approx(100.0 * U_i, rel=1e-5)  # as written (6 digits)
+    assert RHO_S * SIGMA**2 * U_i / (18.0 * mu * H) == pytest.approx(float(row["St"]), rel=1e-9)
+    P = {d["name"]: d["P_g_over_rhosU2"] for d in s["gas"]["distributors"]}
+    U = s["scales"]["U_m_per_s"]
+    dP = (P["D1"] - P["D2"]) * RHO_S * U**2
+    R = 0.5 * (R_I + R_O)
+    assert dP / (math.pi * R) / (RHO_S * SIGMA * (U_i / H) ** 2) == pytest.approx(float(row["R_tau"]), rel=1e-9)
+
+
+@pytest.mark.parametrize("k", [0, 1])
+def test_the_fully_developed_means_conserve_the_mass_of_each_phase(drag, k):
+    """In a fully developed stretch ν ū_s = Q* U (the solids, (5.14)) and (1 − ν) ū_g = Q_g* U
+    (the gas of that region, (5.31) without leaks), to the small variation left in the stretch."""
+    _, out, details = drag
+    row, s = details[k], case_summary(out, k)
+    U = 100.0 * s["scales"]["U_m_per_s"]  # cm/s
+    Q_g = {d["name"]: d["Q_g_after"] for d in s["gas"]["distributors"]}
+    for prefix, injector in (("co", "D1"), ("cf", "D2")):
+        if not row[f"{prefix}_nu_FD"]:
+            continue
+        nu, u_s, u_g = (float(row[f"{prefix}_{c}"]) for c in ("nu_FD", "us_cm_s", "ug_cm_s"))
+        assert nu * u_s == pytest.approx(s["Q_star"] * U, rel=1e-3)
+        assert (1.0 - nu) * u_g == pytest.approx(Q_g[injector] * U, rel=1e-3)
+
+
+def test_without_a_pressure_gradient_both_regions_are_the_same_uniform_flow_and_the_gas_moves_with_it(drag):
+    """R_τ → 0: no gas circulates, the two regions are one θ-uniform flow at ν̿, and the gas,
+    moved by the drag alone, has the solids' velocity."""
+    _, out, details = drag
+    row = details[2]
+    for c in ("nu_FD", "sqrtT_FD_cm_s", "ug_cm_s"):
+        assert float(row[f"co_{c}"]) == pytest.approx(float(row[f"cf_{c}"]), rel=1e-3)
+    assert float(row["co_nu_FD"]) == pytest.approx(0.3, rel=1e-3)
+    assert float(row["co_ug_cm_s"]) == pytest.approx(float(row["co_us_cm_s"]), rel=1e-3)
+    assert row["co_develops_fully"] == row["cf_develops_fully"] == "true"
+
+
+def test_a_drag_controls_file_with_the_dissipation_columns_is_one_line_with_a_suggestion(tmp_path, capsys):
+    path = write_controls(tmp_path / "c.csv", ["0.3,100,1"])
+    assert main(["design", "viscous-drag", "--controls", str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "did you mean 'nu_bar_cell'" in err and err.count("\n") == 1 and not (tmp_path / "o").exists()
+
+
+def test_the_default_drag_grid_is_the_figures_range_of_the_development_model():
+    rows = matrices.default_controls(matrices.VISCOUS_DRAG)
+    assert len(rows) == 2 * 3 * 2
+    assert {r["St"] for r in rows} >= {400.0, 1000.0}  # Figs. 5.11-5.13
+    assert max(r["R_tau"] for r in rows) == 0.008  # Fig. 5.11's R_τ,exp
+    assert all(0.1 <= r["nu_bar_cell"] <= 0.4 for r in rows)  # the gas closures' fitted range (4.7)

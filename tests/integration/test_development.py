@@ -39,12 +39,13 @@ EXPECTED_EFFECTS = {  # the registered effects a development scene calls for (th
                     "development_fig5_5_L280", "development_fig5_5_L560", "development_fig5_7",
                     "development_fig5_7_fr0p00017", "development_fig5_8", "development_fig5_9",
                     "development_fig5_11", "development_fig5_11_st1000", "development_fig5_12",
-                    "development_fig5_13")},
+                    "development_fig5_13", "development_cell_appendix_e")},
     **{name: {"collisional_transport", "inelastic_dissipation", "side_walls", "curvature"}
        for name in ("development_fig5_10", "development_fig5_10_frictional")},
 }
 for _name in ("development_fig5_7", "development_fig5_7_fr0p00017", "development_fig5_8", "development_fig5_9",
-              "development_fig5_11", "development_fig5_11_st1000", "development_fig5_12", "development_fig5_13"):
+              "development_fig5_11", "development_fig5_11_st1000", "development_fig5_12", "development_fig5_13",
+              "development_cell_appendix_e"):
     EXPECTED_EFFECTS[_name] = EXPECTED_EFFECTS[_name] | {"curvature"}
 
 

@@ -1,7 +1,10 @@
-"""The test matrices of Appendix E, computed: ``granulex design viscous-dissipation`` (E.1).
+"""The test matrices of Appendix E, computed: ``granulex design viscous-dissipation`` (E.1)
+and ``granulex design viscous-drag`` (E.2).
 
 A matrix is a table of controls (a CSV, or the default grid spanning the thesis's ranges),
-one solve of the Appendix E cell (the bundled scene ``gas_cell_appendix_e``) per row, run as
+one solve of the Appendix E cell per row (E.1: the fully developed gas-grain annulus, the
+bundled scene ``gas_cell_appendix_e``; E.2: the Chapter 5 gas-particle development model
+with two distributors, ``development_cell_appendix_e``), run as
 a paired :func:`~granulex.apps.sweep.sweep` (so through any executor, checkpointed case by
 case and resumable), and the columns of the appendix computed from each solution with the
 criteria of Chapter 7 (:mod:`granulex.apps.design.criteria`) and the measurement errors of
@@ -32,20 +35,21 @@ from ..progress import note
 from ..sweep import sweep
 from .criteria import DesignPoint
 
-CELL = "gas_cell_appendix_e"
 GAS_TEMPERATURE = "293.15 K"  # the cell's air (the bundled scene's)
 
 
 @define(frozen=True)
 class Experiment:
     """One series of Appendix E: its control columns, the default grid of each control (the
-    thesis's ranges), the columns of its table and the file it is written to."""
+    thesis's ranges), the columns of its table, the file it is written to and the bundled
+    scene of its cell."""
 
     name: str
     controls: tuple
     default_grid: dict
     columns: tuple
     table: str
+    scene: str
 
 
 VISCOUS_DISSIPATION = Experiment(
@@ -55,7 +59,17 @@ VISCOUS_DISSIPATION = Experiment(
     # Re_T well below 1 (§7.2.2: "partially evacuating the cell")
     {"nu_bar": (0.1, 0.2, 0.3, 0.4), "St": (10.0, 30.0, 100.0, 300.0, 1000.0), "Pg_atm": (0.05, 0.2, 1.0)},
     ("nu_bar", "St", "Pg_atm", "Ui_cm_s", "sqrtT_cm_s", "Re_T", "St_local", "St_cr", "F_min_fps", "N_min"),
-    "table1")
+    "table1", "gas_cell_appendix_e")
+
+VISCOUS_DRAG = Experiment(
+    "viscous-drag", ("nu_bar_cell", "St", "R_tau", "Pg_atm"),
+    # ν̿ inside the gas closures' range 0.1-0.4 in both regions (the gas compacts the counter
+    # flow); St around those of Figs. 5.11-5.13 (400, 1000) and down to 100; R_τ around Fig.
+    # 5.11's 0.008, where a layer of the counter flow packs at larger values
+    {"nu_bar_cell": (0.2, 0.3), "St": (100.0, 400.0, 1000.0), "R_tau": (0.002, 0.008), "Pg_atm": (1.0,)},
+    ("nu_bar_cell", "St", "R_tau", "Pg_atm", "Ui_cm_s", "co_nu_FD", "co_sqrtT_FD_cm_s", "co_ug_cm_s", "cf_nu_FD",
+     "cf_sqrtT_FD_cm_s", "cf_ug_cm_s"),
+    "drag", "development_cell_appendix_e")
 
 
 def default_controls(experiment: Experiment) -> list[dict]:
@@ -112,6 +126,8 @@ class Cell:
 
     table: dict
     diameter: float  # σ [m]
+    inner_radius: float  # R_i, at the bump axes [m]
+    outer_radius: float  # R_o [m]
     particle_density: float  # ρ_s [kg/m³]
     gap: float  # H [m]
     effective_restitution: float
@@ -119,12 +135,13 @@ class Cell:
     nu_c: float  # the radial distribution's volume fraction at contact (random close packing)
 
     @classmethod
-    def load(cls, name: str = CELL) -> "Cell":
+    def load(cls, name: str) -> "Cell":
         table, _ = scene_table(name)
-        pb = problem_from_scene(Scene.from_dict(table, source=name))
+        scene = Scene.from_dict(table, source=name)
+        pb = problem_from_scene(scene)
         sigma = pb.scales["sigma_m"]
-        return cls(table, sigma, pb.scales["rho_s_kg_per_m3"], pb.H * sigma, pb.e_eff, pb.r0 * sigma,
-                   pb.radial_distribution.nu_max)
+        return cls(table, sigma, scene.geometry.inner_radius, scene.geometry.outer_radius,
+                   pb.scales["rho_s_kg_per_m3"], pb.H * sigma, pb.e_eff, pb.r0 * sigma, pb.radial_distribution.nu_max)
 
     def gas(self, Pg_atm: float) -> GasPhase:
         return GasPhase.air(pressure=f"{Pg_atm!r} atm", temperature=GAS_TEMPERATURE)
@@ -135,7 +152,7 @@ class Cell:
                            effective_restitution=self.effective_restitution, **planned)
 
     def wall_speed(self, St, gas) -> float:
-        """U = 18 µ_g H St/(ρ_s σ²) [m/s] (E.1)."""
+        """U = 18 µ_g H St/(ρ_s σ²) [m/s]: U = U_i − U_o in E.1, U_i in E.2."""
         return 18.0 * gas.viscosity * self.gap * St / (self.particle_density * self.diameter**2)
 
     def cross_section_average(self, sol, column: str) -> float:
@@ -229,10 +246,86 @@ def viscous_dissipation_row(cell: Cell, row: dict, case) -> dict:
     return out
 
 
+# ------------------------------------------------------------------ E.2: viscous drag
+#: The two regions of the drag cell (the distributors D1 at 0 and D2 at π open them) and the
+#: prefix of their columns.
+DRAG_REGIONS = (("co-flow", "co"), ("counter-flow", "cf"))
+
+
+def model_pressure_gradient(cell: Cell, R_tau: float) -> float:
+    """The development model's R_τ,exp (5.30) for the R_τ of E.2.
+
+    E.2 defines R_τ = ΔP_g/(πR)/(ρ_s σ (U_i/H)²) with U_i the speed of the inner bump axes
+    (radius R_i) and R = (R_i + R_o)/2. (5.30) divides the same ΔP_g by the arc R̄π at the
+    mean flow radius R̄ and by the model's velocity scale, the speed of the inner flow boundary
+    r_0 = U_i r_0/R_i (the wall turns rigidly). So R_τ,exp = R_τ (R/R̄)(R_i/r_0)²."""
+    R = 0.5 * (cell.inner_radius + cell.outer_radius)
+    R_bar = cell.r0 + 0.5 * cell.gap
+    return R_tau * (R / R_bar) * (cell.inner_radius / cell.r0) ** 2
+
+
+def viscous_drag_cases(cell: Cell, controls: list[dict]) -> dict:
+    """The swept scene keys of E.2, paired, one value per control row: ν̿, P_g (the mean of
+    the distributors', which the model's (5.30) splits ±ΔP_g/2 about it), the inner wall speed
+    U_i from St = ρ_s σ² U_i/(18 µ_g H) (the outer wall at rest) and R_τ,exp."""
+    changes = {"flow.mean_volume_fraction": [], "development.gas.pressure": [], "walls.inner.velocity": [],
+               "development.gas.R_tau_exp": []}
+    for row in controls:
+        U_i = cell.wall_speed(row["St"], cell.gas(row["Pg_atm"]))
+        changes["flow.mean_volume_fraction"].append(row["nu_bar_cell"])
+        changes["development.gas.pressure"].append(f"{row['Pg_atm']!r} atm")
+        changes["walls.inner.velocity"].append(f"{U_i!r} m/s")
+        changes["development.gas.R_tau_exp"].append(model_pressure_gradient(cell, row["R_tau"]))
+    return changes
+
+
+def viscous_drag_row(cell: Cell, row: dict, case) -> dict:
+    """The columns of the drag tables (E.2) for one control row and its solved case: in each
+    of the co-flow and counter-flow regions, the means of ν, √T and ū_g over its fully
+    developed stretch (the longest run of nodes in the region where |dψ/dx| is below the
+    model's tolerance, docs/development.md), and whether the region reaches its fully
+    developed state. A region without such a stretch has empty columns and the row says so."""
+    gas = cell.gas(row["Pg_atm"])
+    U_i = cell.wall_speed(row["St"], gas)
+    out = {**row, "Ui_cm_s": 100.0 * U_i}
+    if case.solution is None:
+        return {**out, "status": case.status, "message": str(case.error)}
+    sol = case.solution
+    U = sol.scales["U_m_per_s"]
+    summary = sol.model_summary
+    notes = []
+    states = {r["name"]: r for r in summary["regions"]}
+    for name, prefix in DRAG_REGIONS:
+        # a stretch may reach across a distributor only where nothing changes there (R_τ → 0)
+        runs = [r for r in summary["fully_developed_regions"] if name in r["regions"]]
+        state = states[name]
+        out[f"{prefix}_develops_fully"] = state["develops_fully"]
+        out[f"{prefix}_closest_approach"] = state["closest_approach"]
+        if not runs:
+            notes.append(f"the {name} region does not develop fully: no stretch of it where ν, ū and T vary by "
+                         f"less than the tolerance per L/10")
+            continue
+        run = max(runs, key=lambda r: r["length_over_L"])
+        out.update({f"{prefix}_nu_FD": run["nu_FD"], f"{prefix}_sqrtT_FD_cm_s": 100.0 * U * run["sqrtT_FD_over_U"],
+                    f"{prefix}_ug_cm_s": 100.0 * U * run["u_g_FD_over_U"],
+                    f"{prefix}_us_cm_s": 100.0 * U * run["u_FD_over_U"],
+                    f"{prefix}_FD_start_deg": 360.0 * run["start_x_over_L"],
+                    f"{prefix}_FD_length_deg": 360.0 * run["length_over_L"]})
+        if not state["develops_fully"]:
+            notes.append(f"the {name} region comes within {100 * state['closest_approach']:.2g}% of its fully "
+                         "developed cross section at best, outside the tolerance: still developing slowly")
+    nu_max = float(np.max(sol.nu))
+    if nu_max > JAMMED_FRACTION * cell.nu_c:
+        notes.insert(0, f"ν reaches {nu_max:.4f} (ν_c = {cell.nu_c:g}): a nearly jammed layer")
+    out.update(Q_star=summary["Q_star"], R_tau_exp_model=summary["gas"]["R_tau_exp"], status="solved",
+               message="; ".join(dict.fromkeys(notes + list(case.warnings))))
+    return out
+
+
 # ------------------------------------------------------------------ running and writing a matrix
-CASES = {"viscous-dissipation": viscous_dissipation_cases}
-ROWS = {"viscous-dissipation": viscous_dissipation_row}
-EXPERIMENTS = {e.name: e for e in (VISCOUS_DISSIPATION,)}
+CASES = {"viscous-dissipation": viscous_dissipation_cases, "viscous-drag": viscous_drag_cases}
+ROWS = {"viscous-dissipation": viscous_dissipation_row, "viscous-drag": viscous_drag_row}
+EXPERIMENTS = {e.name: e for e in (VISCOUS_DISSIPATION, VISCOUS_DRAG)}
 
 
 @define(frozen=True)
@@ -268,7 +361,8 @@ class Matrix:
     def markdown(self) -> str:
         e = self.experiment
         verdicts = list(dict.fromkeys(k for r in self.rows for k in r if k.startswith("pass_")))
-        extra = [k for k in ("sqrtT_simple_shear_cm_s",) if any(k in r for r in self.rows)]
+        extra = [k for k in ("sqrtT_simple_shear_cm_s", "co_develops_fully", "cf_develops_fully")
+                 if any(k in r for r in self.rows)]
         keys = list(e.columns) + extra + verdicts
         lines = [f"# {e.name}: {len(self.rows)} rows, {len(self.rows) - len(self.failed)} solved", "",
                  "| " + " | ".join(k.removeprefix("pass_") for k in keys) + " |",
@@ -298,12 +392,12 @@ def _cell(value) -> str:
 
 def run_matrix(name: str, controls: list[dict] | None = None, *, out, executor: str = "processes",
                workers: int | None = None, scheduler: str | None = None) -> Matrix:
-    """The test matrix ``name`` ("viscous-dissipation") for the control rows (default: the
+    """The test matrix ``name`` ("viscous-dissipation" or "viscous-drag") for the control rows (default: the
     experiment's grid): the cell solved at every row through ``executor`` (see
     :func:`~granulex.apps.sweep.sweep`), checkpointed in ``out``/cases (the same run on the
     same directory resumes), the table computed from the solutions."""
     experiment = EXPERIMENTS[name]
-    cell = Cell.load()
+    cell = Cell.load(experiment.scene)
     controls = controls if controls is not None else default_controls(experiment)
     changes = CASES[name](cell, controls)
     cases_dir = Path(out) / "cases"
