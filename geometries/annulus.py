@@ -8,6 +8,7 @@ from attrs import define
 
 from granulex.core import units
 from granulex.core.errors import SceneError
+from granulex.core.tables import check_keys
 from granulex.physics.geometry import Geometry
 
 
@@ -28,6 +29,7 @@ class CouetteAnnulus(Geometry):
     side_wall_gap: float | None = None
     name: ClassVar[str] = "annulus"
     wall_names: ClassVar[tuple[str, str]] = ("inner", "outer")
+    keys: ClassVar[tuple[str, ...]] = ("type", "inner_radius", "outer_radius", "side_wall_gap")
 
     @property
     def metric(self) -> str:
@@ -59,6 +61,7 @@ class CouetteAnnulus(Geometry):
 
     @classmethod
     def from_table(cls, t, prefix="geometry"):
+        check_keys(t, cls.keys, prefix)
         Ri = units.quantity(f"{prefix}.inner_radius", t.get("inner_radius"), "[length]", positive=True)
         Ro = units.quantity(f"{prefix}.outer_radius", t.get("outer_radius"), "[length]", positive=True)
         if Ro.magnitude <= Ri.magnitude:

@@ -8,6 +8,7 @@ from attrs import define
 
 from granulex.core import units
 from granulex.core.errors import SceneError
+from granulex.core.tables import check_keys
 from granulex.physics.boundaries import ImposedPlane
 from granulex.physics.geometry import Geometry
 
@@ -33,6 +34,7 @@ class RectilinearChannel(Geometry):
     between_planes: bool = False  # Y was given as geometry.plane_separation
     name: ClassVar[str] = "channel"
     wall_names: ClassVar[tuple[str, str]] = ("bottom", "top")
+    keys: ClassVar[tuple[str, ...]] = ("type", "bump_centre_separation", "plane_separation", "side_wall_gap")
 
     @property
     def metric(self) -> str:
@@ -54,6 +56,7 @@ class RectilinearChannel(Geometry):
 
     @classmethod
     def from_table(cls, t, prefix="geometry"):
+        check_keys(t, cls.keys, prefix)
         planes = "plane_separation" in t
         if planes and "bump_centre_separation" in t:
             raise SceneError(f"{prefix}.plane_separation", t["plane_separation"],

@@ -36,6 +36,7 @@ class ImposedStatePlane(ImposedPlane):
 
     fluctuation_velocity: float  # √T at the plane [m/s]
     name: ClassVar[str] = "imposed_state"
+    keys: ClassVar[tuple[str, ...]] = PLANE_KEYS
     reference: ClassVar[str] = "§3.2.3, Fig. 3.11 (u and T imposed at y/Y = 0.1 and 0.55)"
 
     def __attrs_post_init__(self):
@@ -49,7 +50,7 @@ class ImposedStatePlane(ImposedPlane):
 
     @classmethod
     def from_table(cls, t: dict, prefix: str, particles: SolidPhase):
-        check_keys(t, PLANE_KEYS, prefix)
+        check_keys(t, cls.keys, prefix)
         if "velocity" not in t:
             raise SceneError(f"{prefix}.velocity", MISSING, "the mean velocity u imposed at the plane")
         given = [k for k in ("fluctuation_velocity", "granular_temperature") if k in t]

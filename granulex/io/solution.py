@@ -141,6 +141,8 @@ class Solution:
                             f"{model.grid[0]} intervals, the finest grid tried")
         scales = dict(pb.scales)
         walls = [_with_physical_units(w, P, scales) for w, P in zip(out["walls"], (out["P"][0], out["P"][-1]))]
+        for row, wall in zip(walls, pb.walls):  # the bumpiness each wall used (None: no bumps)
+            row.setdefault("sin_theta", wall.describe().get("sin_theta"))
         provenance = {"versions": dict(_versions()), "scene": scene.source if scene else "",
                       "walls": [w.describe() for w in pb.walls],
                       "side_walls": [w.describe() for w in pb.side_walls],

@@ -28,6 +28,9 @@ class Boundary(abc.ABC):
 
     name: ClassVar[str] = ""
     reference: ClassVar[str] = ""
+    #: the keys its scene table may hold ("type" and "velocity" included); ``from_table``
+    #: rejects any other with granulex.core.tables.check_keys ("did you mean")
+    keys: ClassVar[tuple[str, ...]] = ()
 
     @property
     def centre_offset(self) -> float:

@@ -21,6 +21,9 @@ class Geometry(abc.ABC):
     name: ClassVar[str] = ""
     wall_names: ClassVar[tuple[str, str]] = ("bottom", "top")
     side_wall_names: ClassVar[tuple[str, str]] = ("front", "rear")
+    #: the keys of its [geometry] table ("type" included); ``from_table`` rejects any other
+    #: with granulex.core.tables.check_keys ("did you mean")
+    keys: ClassVar[tuple[str, ...]] = ()
 
     @property
     @abc.abstractmethod

@@ -8,7 +8,7 @@ import pytest
 import sympy
 
 from granulex.geometries._generated import bumpy_kernels, sphere_kernels
-from granulex.geometries.walls import BumpyFrictionlessWall, RandomSphereWall
+from granulex.geometries.walls import BumpyFrictionlessWall, SphereBumpsWall
 from granulex.symbolic.generate import TARGETS, generated_dir
 
 
@@ -25,7 +25,7 @@ def test_every_checked_in_kernel_file_has_a_generator():
 
 
 @pytest.mark.parametrize("wall, kernels", [(BumpyFrictionlessWall(1.5875, 0.0, 0.965), bumpy_kernels),
-                                           (RandomSphereWall(1.5875, 0.0, 0.965), sphere_kernels)],
+                                           (SphereBumpsWall(1.5875, 0.0, 0.965), sphere_kernels)],
                          ids=["cylinders", "spheres"])
 def test_walls_use_the_generated_kernels_and_their_derivatives_agree(wall, kernels):
     v = np.linspace(-5, 5, 41)
@@ -42,7 +42,7 @@ def test_walls_use_the_generated_kernels_and_their_derivatives_agree(wall, kerne
 
 
 def test_sphere_wall_is_the_wall_the_pipeline_derives_over_spherical_caps():
-    """The generated RandomSphereWall against the kernels lambdified from the derivation
+    """The generated SphereBumpsWall against the kernels lambdified from the derivation
     (DerivedBumpyWall over SphericalCaps, what bumpy_spheres evaluated before): values,
     complex arguments and complex-step derivatives over (v, w, sin θ, e_w)."""
     from granulex.symbolic.bump_geometry import SphericalCaps
@@ -50,15 +50,16 @@ def test_sphere_wall_is_the_wall_the_pipeline_derives_over_spherical_caps():
 
     class Derived(DerivedBumpyWall):
         geometry = SphericalCaps()
-        name = RandomSphereWall.name
-        reference = RandomSphereWall.reference
+        name = SphereBumpsWall.name
+        reference = SphereBumpsWall.reference
 
     h = 1e-30
     for st in (0.1, 0.3, 0.5, 0.7, 0.9, 1.0):
         d, s = (st / (1 - st), 0.0) if st < 1 else (1.0, 1.0)
         for e in (0.5, 0.9, 1.0):
-            new, old = RandomSphereWall(d, s, e), Derived(d, s, e)
-            assert new.sin_theta == pytest.approx(st, rel=1e-14) and new.describe() == old.describe()
+            new, old = SphereBumpsWall(d, s, e), Derived(d, s, e)
+            assert new.sin_theta == pytest.approx(st, rel=1e-14)
+            assert {k: new.describe()[k] for k in old.describe()} == old.describe()
             for w in (0.3, 1.0, 2.5):
                 v = np.linspace(-8, 8, 33) * w
                 cases = ((v, w, np.asarray), (v + 1j * h, w, np.imag), (v, w + 1j * h, np.imag),
@@ -77,7 +78,7 @@ def test_a_scene_with_sphere_walls_solves_without_sympy():
         "import granulex\n"
         "from granulex.io.examples import example_text\n"
         "from granulex.io.scene import Scene\n"
-        "from granulex.geometries.walls import RandomSphereWall\n"
+        "from granulex.geometries.walls import SphereBumpsWall\n"
         "d = tomllib.loads(example_text('symmetric_couette'))\n"
         "for wall in d['walls'].values():\n"
         "    wall['type'] = 'bumpy_spheres'\n"
@@ -87,7 +88,7 @@ def test_a_scene_with_sphere_walls_solves_without_sympy():
         "assert [w['type'] for w in sol.walls] == ['bumpy_spheres', 'bumpy_spheres']\n"
         "assert sol.residual <= 1e-10 and sol.budget_closure < 1e-8\n"
         "top = sol.wall('top')\n"
-        "ratio = RandomSphereWall(1.0, 0.0, 0.9).stress_ratio(-top['slip_over_U'] / sol.sqrtT_over_U[-1], 1.0)\n"
+        "ratio = SphereBumpsWall(1.0, 0.0, 0.9).stress_ratio(-top['slip_over_U'] / sol.sqrtT_over_U[-1], 1.0)\n"
         "assert abs(top['stress_ratio'] - ratio) <= 1e-10 * abs(ratio), (top['stress_ratio'], ratio)\n"
         "assert 'sympy' not in sys.modules, sorted(m for m in sys.modules if m.startswith('granulex'))\n"
     )

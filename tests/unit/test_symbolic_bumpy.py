@@ -5,7 +5,7 @@ import pytest
 import sympy as sp
 from scipy import integrate as si
 
-from granulex.geometries.walls import BumpyFrictionlessWall, RandomSphereWall
+from granulex.geometries.walls import BumpyFrictionlessWall, SphereBumpsWall
 from granulex.symbolic import bumpy as b
 from granulex.symbolic import gaussian as gs
 from granulex.symbolic.report import bumpy_report
@@ -209,7 +209,7 @@ def test_report_covers_every_equation_with_expected_status():
 # ---------------------------------------------------------------- generated kernels
 
 
-WALLS = {"cylinders": BumpyFrictionlessWall, "spheres": RandomSphereWall}
+WALLS = {"cylinders": BumpyFrictionlessWall, "spheres": SphereBumpsWall}
 
 
 @pytest.fixture(scope="module", params=sorted(b.KERNEL_FILES))
