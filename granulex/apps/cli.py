@@ -1,4 +1,4 @@
-"""The command line of granulex: run, sweep, examples, show, verify, bench, figure.
+"""The command line of granulex: run, sweep, examples, show, verify, bench, figure, dem, compare.
 
 Every failure is one line on stderr and an exit code (EXIT_CODES); ``--debug`` shows the
 traceback of an internal error instead.
@@ -20,6 +20,7 @@ from ..io.api import positive_tolerance, solve
 from ..io.examples import example_names, example_path, example_summary
 from ..io.scene import intervals, load_scene
 from . import catalogue
+from .dem.cli import add_parsers as dem_parsers
 from .figures import FIGURES
 from .paths import output_directory, output_file
 from .progress import set_quiet, steps
@@ -238,6 +239,7 @@ def build_parser() -> argparse.ArgumentParser:
     fig.add_argument("number")
     fig.add_argument("--out", help="PNG file or directory (default figure_<number>.png)")
     fig.set_defaults(func=_figure)
+    dem_parsers(sub)  # granulex dem, granulex compare (granulex.apps.dem)
     return p
 
 

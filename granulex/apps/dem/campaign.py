@@ -1,0 +1,74 @@
+"""The DEM validation campaign of docs/validation.md: the cells, how long each runs, and where
+their reduced data go (granulex/validation_data/<case>/, profiles and wall stresses only).
+
+    python -m granulex.apps.dem.campaign [CASE ...] [--work DIR]
+
+runs each case with ``granulex dem`` (one MPI rank; run it under ``nice``) into ``DIR/<case>``
+and copies ``dem_profiles.csv`` and ``dem_summary.json`` into the data package.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+from importlib import resources
+from pathlib import Path
+
+#: case -> granulex dem options; the scenes are granulex/validation_data/<case>.toml
+CASES = {
+    "square_e090_nu30": {"time": 600, "particles": 600},
+    "square_e080_nu30": {"time": 600, "particles": 600},
+    "square_e095_nu30": {"time": 600, "particles": 600},
+    "square_e090_nu10": {"time": 600, "particles": 600},
+    "square_e090_nu20": {"time": 600, "particles": 600},
+    "square_e090_nu40": {"time": 600, "particles": 600},
+    "square_e090_nu30_mu010": {"time": 600, "particles": 600},
+    "hexagonal_e090_nu30": {"time": 600, "particles": 600},
+    "cylinders_e090_nu30": {"time": 600, "particles": 600},
+    "cylinders_e080_nu20": {"time": 600, "particles": 600},
+}
+EQUILIBRATE = 0.4
+KEPT = ("dem_profiles.csv", "dem_summary.json")
+
+
+def data_dir() -> Path:
+    return Path(str(resources.files("granulex.validation_data")))
+
+
+def scene_path(case: str) -> Path:
+    return data_dir() / f"{case}.toml"
+
+
+def dem_arguments(case: str, out) -> list[str]:
+    opts = CASES[case]
+    return ["dem", str(scene_path(case)), "--out", str(out), "--time", str(opts["time"]),
+            "--particles", str(opts["particles"]), "--equilibrate", str(EQUILIBRATE)]
+
+
+def main(argv=None) -> int:
+    from ..cli import main as cli_main
+
+    p = argparse.ArgumentParser(prog="python -m granulex.apps.dem.campaign", description=__doc__.splitlines()[0])
+    p.add_argument("cases", nargs="*", default=list(CASES), help="cases to run (default: all)")
+    p.add_argument("--work", default="dem-campaign", help="directory for the full runs (default dem-campaign/)")
+    p.add_argument("--data", default=None, help="where the reduced data go (default: the package's validation_data)")
+    args = p.parse_args(argv)
+    unknown = [c for c in args.cases if c not in CASES]
+    if unknown:
+        print(f"unknown case(s) {', '.join(unknown)}; known: {', '.join(CASES)}", file=sys.stderr)
+        return 2
+    target = Path(args.data) if args.data else data_dir()
+    for case in args.cases:
+        out = Path(args.work) / case
+        code = cli_main(dem_arguments(case, out))
+        if code:
+            return code
+        (target / case).mkdir(parents=True, exist_ok=True)
+        for name in KEPT:
+            shutil.copyfile(out / name, target / case / name)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
