@@ -31,9 +31,10 @@ spheres (τ = sin k cos φ, k ∈ [0, θ], φ ∈ [0, π/2] after folding):
 
 At small v sin θ/√T these reduce to (2.20)-(2.21) and (2.24)-(2.25). Only numpy and
 scipy.special.erf are used, both defined for complex arguments, so the fluxes are
-complex-step differentiable (the Newton Jacobian) and vectorised over v and √T. The node
-counts give 1e-4 relative accuracy or better against the adaptive reference quadrature of
-granulex.verification.bumpy_quadrature for v/√T ≤ 20 and 0.05 ≤ sin θ ≤ 1 (tested).
+complex-step differentiable (the Newton Jacobian) and vectorised over v and √T. With 24
+nodes (cylinders) and 16 × 16 (spheres) the integrals agree with the adaptive reference
+quadrature of granulex.verification.bumpy_quadrature to 3e-11 and 4e-9 relative for
+v/√T ≤ 40 and 0.05 ≤ sin θ ≤ 1 (the issue asks for 1e-4; tested at 1e-8).
 Valid, as the model itself, for a Maxwellian at the wall, every contact direction of the
 cap or arc reachable, and 1 − e_w small.
 """
@@ -44,8 +45,8 @@ import numpy as np
 from scipy.special import erf
 
 _PDF0 = 1.0 / np.sqrt(2.0 * np.pi)
-CYLINDER_NODES = 64
-SPHERE_NODES = (40, 40)  # (polar k, azimuth φ)
+CYLINDER_NODES = 24
+SPHERE_NODES = (16, 16)  # (polar k, azimuth φ)
 
 
 def _odd_psi(m):  # ψ(m) − ψ(−m)

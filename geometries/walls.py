@@ -201,9 +201,10 @@ class BumpyFrictionlessWall(_Bumps):
         """``keys``: the table's known keys (default the class's; a superposed wall passes its own)."""
         check_keys(t, keys or cls.keys, prefix)
         d, s = _bump_lengths(prefix, t, particles)
+        e, given = _restitution(prefix, t), _sin_theta_given(prefix, t)
+        model = _choice(prefix, t, "flux_model", FLUX_MODELS, "expansion")
         try:
-            return cls(d, s, _restitution(prefix, t), _sin_theta_given(prefix, t),
-                       _choice(prefix, t, "flux_model", FLUX_MODELS, "expansion"))
+            return cls(d, s, e, given, model)
         except SceneError as err:
             raise SceneError(f"{prefix}.bump_gap", t.get("bump_gap"), err.expected) from None
 
@@ -235,15 +236,16 @@ def lattice_sin_theta(sin_theta_min: float, arrangement: str, bumpiness: str) ->
     f, A = lattice_contact_angles(sin_theta_min, arrangement)
     if bumpiness == "arithmetic":
         return float(0.5 * (sin_theta_min + f(A)))
-    # θ(α) has a kink where sin θ_min/cos α reaches 1: integrate each smooth piece by Gauss
-    kink = float(np.arccos(min(sin_theta_min, 1.0)))
-    pieces = [(0.0, min(kink, A))] + ([(kink, A)] if kink < A else [])
+    # Where sin θ_min/cos α reaches 1 (α* = arccos sin θ_min < A), θ(α) = π/2 − O(√(α* − α)):
+    # with α = α* − t² the integrand is smooth in t; beyond α*, θ = π/2.
     x, wt = np.polynomial.legendre.leggauss(48)
-    total = 0.0
-    for a, b in pieces:
-        alpha = a + 0.5 * (b - a) * (x + 1.0)
-        total += 0.5 * (b - a) * float(np.arcsin(f(alpha)) @ wt)
-    return float(np.sin(total / A))
+    kink = float(np.arccos(sin_theta_min))
+    if kink >= A:
+        alpha = 0.5 * A * (x + 1.0)
+        return float(np.sin(0.5 * A * float(np.arcsin(f(alpha)) @ wt) / A))
+    t = 0.5 * np.sqrt(kink) * (x + 1.0)
+    below = 0.5 * np.sqrt(kink) * float((np.arcsin(f(kink - t * t)) * 2.0 * t) @ wt)
+    return float(np.sin((below + 0.5 * np.pi * (A - kink)) / A))
 
 
 @define(frozen=True)
@@ -272,6 +274,7 @@ class SphereBumpsWall(_Bumps):
     arrangement: str = "random"
     bumpiness: str | None = None
     _quadrature: object = field(init=False, default=None, eq=False, repr=False)
+    _sin_theta: float = field(init=False, default=0.0, eq=False, repr=False)
     name: ClassVar[str] = "bumpy_spheres"
     reference: ClassVar[str] = "Eqs. (2.24)-(2.25), derived"
     keys: ClassVar[tuple[str, ...]] = SPHERE_KEYS
@@ -286,6 +289,7 @@ class SphereBumpsWall(_Bumps):
                              "has sin θ = (d + s)/(d + σ), Eqs. 2.24-2.25)")
         if self.bumpiness is not None and self.sin_theta_given is not None:
             raise SceneError("sin_theta", self.sin_theta_given, "either sin_theta or bumpiness, not both")
+        object.__setattr__(self, "_sin_theta", self._lattice_sin_theta())
         self._check()
 
     @property
@@ -300,9 +304,12 @@ class SphereBumpsWall(_Bumps):
 
     @property
     def sin_theta(self) -> float:
+        return self._sin_theta
+
+    def _lattice_sin_theta(self) -> float:
         if self.sin_theta_given is not None:
             return float(self.sin_theta_given)
-        if not self.ordered:
+        if not self.ordered or self.geometric_sin_theta > 1.0:  # (> 1: rejected by _check)
             return self.geometric_sin_theta
         return lattice_sin_theta(self.geometric_sin_theta, self.arrangement, self.bumpiness or "arithmetic")
 
@@ -347,11 +354,11 @@ class SphereBumpsWall(_Bumps):
         given = _sin_theta_given(prefix, t)
         if given is not None and bumpiness is not None:
             raise SceneError(f"{prefix}.sin_theta", given, "either sin_theta or bumpiness, not both")
+        model, e = _choice(prefix, t, "flux_model", FLUX_MODELS, "expansion"), _restitution(prefix, t)
         try:
-            return cls(d, s, _restitution(prefix, t), given, _choice(prefix, t, "flux_model", FLUX_MODELS, "expansion"),
-                       arrangement, bumpiness)
+            return cls(d, s, e, given, model, arrangement, bumpiness)
         except SceneError as err:
-            raise SceneError(f"{prefix}.{err.field}", getattr(err, "value", None), err.expected) from None
+            raise SceneError(f"{prefix}.bump_gap", t.get("bump_gap"), err.expected) from None
 @define(frozen=True)
 class FlatFrictionalWall(Wall):
     """A flat wall with Walton's impact law: restitution e, friction μ, tangential restitution β₀.

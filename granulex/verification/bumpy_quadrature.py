@@ -153,6 +153,44 @@ def collision_moments(v_over_sqrtT, sin_theta: float, e_w: float, *, method: str
     return sr, q
 
 
+def sphere_wall_integrals(v_over_sqrtT: float, sin_theta: float, *, azimuths: int = 720) -> dict:
+    """The integrals of :func:`wall_integrals` for a wall of spherical caps (contact directions
+    k = (sin k cos φ, cos k, sin k sin φ), dΩ = sin k dk dφ over k ≤ θ, normalisation
+    n_A π σ̄² sin²θ = 1 as for (2.24)-(2.25)):
+
+    ``normal``      = (2/(π sin²θ)) ∫∫ cos k ψ dΩ,
+    ``tangential``  = (2/(π sin²θ)) ∫∫ sin k cos φ ψ dΩ,
+    ``dissipation`` = (1/(π sin²θ)) ∫∫ φ₃ dΩ,
+
+    with ψ and φ₃ of m = (v/√T) sin k cos φ. Reference evaluation, unfolded: the periodic
+    azimuthal integral by the trapezoidal rule (``azimuths`` points, spectrally accurate),
+    the polar one adaptively (scipy.integrate.quad_vec, relative tolerance 1e-12)."""
+    s = float(sin_theta)
+    if not 0.0 < s <= 1.0:
+        raise ValueError(f"sin θ must lie in (0, 1], got {s}")
+    th = float(np.arcsin(s))
+    a = float(v_over_sqrtT)
+    phi_ = np.linspace(0.0, 2.0 * np.pi, azimuths, endpoint=False)
+    dphi = 2.0 * np.pi / azimuths
+    cphi = np.cos(phi_)
+
+    def integrand(k):
+        m = a * np.sin(k) * cphi
+        p2, p3 = psi(m), phi(m)
+        return np.sin(k) * dphi * np.array([np.cos(k) * p2.sum(), np.sin(k) * (cphi * p2).sum(), p3.sum()])
+
+    total = integrate.quad_vec(integrand, 0.0, th, epsabs=0.0, epsrel=1e-12)[0]
+    scale = 1.0 / (np.pi * s * s)
+    return {"normal": 2.0 * scale * total[0], "tangential": 2.0 * scale * total[1], "dissipation": scale * total[2]}
+
+
+def sphere_collision_moments(v_over_sqrtT: float, sin_theta: float, e_w: float) -> tuple[float, float]:
+    """Exact (reference quadrature, Maxwellian part) ``(S/N, Q/(N√T))`` of a bumpy
+    frictionless wall of spheres; comparable with (2.24)-(2.25)."""
+    sr, q = _ratios(sphere_wall_integrals(v_over_sqrtT, sin_theta), float(v_over_sqrtT), e_w)
+    return float(sr), float(q)
+
+
 def monte_carlo_integrals(v_over_sqrtT: float, sin_theta: float, samples: int = 1_000_000, seed: int = 0) -> dict:
     """The integrals of :func:`wall_integrals` by Monte Carlo over the full 3-D velocity space.
 

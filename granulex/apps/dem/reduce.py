@@ -100,17 +100,17 @@ def reduce(record: dict) -> dict:
         scalars["ratio_bottom"].append(S_b / N_b)
         scalars["ratio_top"].append(S_t / N_t)
     B = len(record["blocks"])
+    # bins every block saw spheres in (the empty ones lie in the bumps)
+    keep = np.all(np.asarray(per_block["count"]) > 0, axis=0)
     prof = {}
     for k in ("nu", "u", "T"):
-        arr = np.asarray(per_block[k])
-        prof[k], prof[k + "_se"] = np.nanmean(arr, axis=0), np.nanstd(arr, axis=0, ddof=1) / math.sqrt(B)
+        arr = np.asarray(per_block[k])[:, keep]
+        prof[k], prof[k + "_se"] = arr.mean(axis=0), arr.std(axis=0, ddof=1) / math.sqrt(B)
     w = np.sqrt(np.clip(prof["T"], 0.0, None))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        w_se = 0.5 * prof["T_se"] / w
-    keep = np.asarray(per_block["count"]).sum(axis=0) > 0
+    w_se = 0.5 * prof["T_se"] / np.where(w > 0, w, np.inf)
+    y_all, y = y, y[keep]
     profiles = {"y_over_H": (y - y0) / H, "nu": prof["nu"], "u_over_U": prof["u"], "sqrtT_over_U": w,
                 "nu_se": prof["nu_se"], "u_over_U_se": prof["u_se"], "sqrtT_over_U_se": w_se}
-    profiles = {k: np.asarray(v)[keep] for k, v in profiles.items()}
     stats = {k: _stats(v) for k, v in scalars.items()}
     scales = case.get("scales", {})
     rows = []
@@ -131,7 +131,8 @@ def reduce(record: dict) -> dict:
                                                            f"<= {100 * DRIFT_RELATIVE:g} % of the mean",
                            "quantities": stats},
             "momentum_balance": (rows[0]["S_over_rhosU2"] + rows[1]["S_over_rhosU2"]) / 2.0,
-            "nu_bar_measured": float(np.sum(prof["nu"][(y >= y0 - 1e-9) & (y <= y1 + 1e-9)]) * record["bins"]["width"] / H)}
+            "nu_bar_measured": float(np.sum(prof["nu"][(y >= y0 - 1e-9) & (y <= y1 + 1e-9)]) * record["bins"]["width"] / H),
+            "bins_used": int(keep.sum()), "bins": len(y_all)}
 
 
 def write(reduced: dict, record: dict, out_dir, provenance: dict | None = None) -> Path:

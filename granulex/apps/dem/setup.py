@@ -116,7 +116,7 @@ class DemCase:
         return self.walls[0].centre_offset, self.Y - self.walls[1].centre_offset
 
     def describe(self) -> dict:
-        return {"H_over_sigma": self.H, "Lx_over_sigma": self.Lx, "Lz_over_sigma": self.Lz,
+        return {"title": self.title, "scales": dict(self.scales), "H_over_sigma": self.H, "Lx_over_sigma": self.Lx, "Lz_over_sigma": self.Lz,
                 "Y_over_sigma": self.Y, "flow_spheres": self.n_flow, "nu_bar": self.nu_bar,
                 "restitution": self.restitution, "friction": self.friction,
                 "tangential_restitution": self.tangential_restitution,
