@@ -18,6 +18,7 @@ from attrs import define
 
 from ..core import units
 from ..core.errors import SceneError
+from ..core.tables import check_keys
 from ..physics.boundaries import Wall
 from ..physics.phases import SolidPhase
 from . import bumpy
@@ -45,6 +46,7 @@ class DerivedBumpyWall(Wall):
     restitution: float
     geometry: ClassVar[BumpGeometry] = SphericalCaps()
     name: ClassVar[str] = "derived_bumpy"
+    keys: ClassVar[tuple[str, ...]] = ("type", "velocity", "bump_diameter", "bump_gap", "restitution")
     reference: ClassVar[str] = "derived as Eqs. (2.1)-(2.21) for the geometry's contact surface"
 
     def __attrs_post_init__(self):
@@ -79,6 +81,7 @@ class DerivedBumpyWall(Wall):
 
     @classmethod
     def from_table(cls, t: dict, prefix: str, particles: SolidPhase):
+        check_keys(t, cls.keys, prefix)
         d = units.quantity(f"{prefix}.bump_diameter", t.get("bump_diameter"), "[length]", positive=True)
         s = units.quantity(f"{prefix}.bump_gap", t.get("bump_gap", "0 m"), "[length]", nonnegative=True)
         e = units.number(f"{prefix}.restitution", t.get("restitution", 1.0), low=0, high=1, low_open=True,

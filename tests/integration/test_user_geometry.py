@@ -20,6 +20,7 @@ class CentreSpanChannel(granulex.Geometry):
 
     span: float  # H [m]
     name: ClassVar[str] = "centre_span_channel"
+    keys: ClassVar[tuple[str, ...]] = ("type", "span")
 
     @property
     def metric(self):
@@ -34,7 +35,7 @@ class CentreSpanChannel(granulex.Geometry):
 
     @classmethod
     def from_table(cls, t, prefix="geometry"):
-        check_keys(t, ("span",), prefix)
+        check_keys(t, cls.keys, prefix)
         H = units.quantity(f"{prefix}.span", require(t, "span", prefix), "[length]", positive=True)
         return cls(float(H.magnitude))
 

@@ -46,6 +46,29 @@ def dem_arguments(case: str, out) -> list[str]:
             "--particles", str(opts["particles"]), "--equilibrate", str(EQUILIBRATE)]
 
 
+def reduce_again(case: str, out: Path) -> int:
+    """Reduce a finished run again from its blocks (after a change to the reduction), with the
+    cell description rebuilt from the case's scene."""
+    import json
+
+    from ...io.scene import load_scene
+    from .reduce import reduce, write
+    from .setup import case_from_scene
+
+    record = json.loads((out / "dem_blocks.json").read_text())
+    opts = CASES[case]
+    cell = case_from_scene(load_scene(scene_path(case)), particles=opts["particles"]).describe()
+    if cell["flow_spheres"] != record["case"]["flow_spheres"]:
+        print(f"{case}: the run in {out} is not this case's cell", file=sys.stderr)
+        return 2
+    record["case"] = cell
+    (out / "dem_blocks.json").write_text(json.dumps(record))
+    provenance = json.loads((out / "dem_summary.json").read_text()).get("provenance", {})
+    provenance.update(command="granulex " + " ".join(dem_arguments(case, out)), scene=str(scene_path(case)))
+    write(reduce(record), record, out, provenance)
+    return 0
+
+
 def main(argv=None) -> int:
     from ..cli import main as cli_main
 
@@ -53,6 +76,8 @@ def main(argv=None) -> int:
     p.add_argument("cases", nargs="*", default=list(CASES), help="cases to run (default: all)")
     p.add_argument("--work", default="dem-campaign", help="directory for the full runs (default dem-campaign/)")
     p.add_argument("--data", default=None, help="where the reduced data go (default: the package's validation_data)")
+    p.add_argument("--reduce-only", action="store_true",
+                   help="do not run: reduce the runs already in --work again (their dem_blocks.json)")
     args = p.parse_args(argv)
     unknown = [c for c in args.cases if c not in CASES]
     if unknown:
@@ -61,7 +86,7 @@ def main(argv=None) -> int:
     target = Path(args.data) if args.data else data_dir()
     for case in args.cases:
         out = Path(args.work) / case
-        code = cli_main(dem_arguments(case, out))
+        code = reduce_again(case, out) if args.reduce_only else cli_main(dem_arguments(case, out))
         if code:
             return code
         (target / case).mkdir(parents=True, exist_ok=True)

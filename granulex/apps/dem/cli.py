@@ -49,8 +49,12 @@ def dem_command(args) -> int:
     record = run_case(case, out, duration=args.time, equilibrate=args.equilibrate, blocks=args.blocks,
                       sample_interval=args.sample_interval, initial=initial, progress=not args.quiet)
     reduced = reduce(record)
-    provenance = {"command": "granulex dem " + " ".join(sys.argv[2:]) if sys.argv[1:2] == ["dem"] else "",
-                  "scene": str(args.scene)}
+    options = {"time": args.time, "particles": args.particles, "size": args.size, "equilibrate": args.equilibrate,
+               "blocks": args.blocks, "sample-interval": args.sample_interval, "overlap": args.overlap,
+               "impact-speed": args.impact_speed, "seed": args.seed}
+    command = " ".join(["granulex dem", str(args.scene), "--out", str(args.out)]
+                       + [f"--{k} {v}" for k, v in options.items() if v is not None])
+    provenance = {"command": command, "scene": str(args.scene)}
     write(reduced, record, out, provenance)
     c = reduced["centre"]
     print(f"  sqrt(T_c)/U = {c['sqrtT_c_over_U']:.4f} +- {c['sqrtT_c_over_U_se']:.4f}, nu_c = {c['nu_c']:.4f}; "
