@@ -15,16 +15,20 @@ import sys
 from importlib import resources
 from pathlib import Path
 
-#: case -> granulex dem options; the scenes are granulex/validation_data/<case>.toml
+#: case -> granulex dem options; the scenes are granulex/validation_data/<case>.toml. Sized for
+#: a shared 2-core machine at nice 10 (about 450-600 flow spheres, 500-600 σ/U); the sphere
+#: cells use a softer contact (impact speed 0.35 U for 0.1 % σ; the largest overlap measured
+#: is in each summary).
+SPHERES = {"time": 500, "particles": 450, "impact_speed": 0.35}
 CASES = {
-    "square_e090_nu30": {"time": 600, "particles": 600},
-    "square_e080_nu30": {"time": 600, "particles": 600},
-    "square_e095_nu30": {"time": 600, "particles": 600},
-    "square_e090_nu10": {"time": 600, "particles": 600},
-    "square_e090_nu20": {"time": 600, "particles": 600},
-    "square_e090_nu40": {"time": 600, "particles": 600},
-    "square_e090_nu30_mu010": {"time": 600, "particles": 600},
-    "hexagonal_e090_nu30": {"time": 600, "particles": 600},
+    "square_e090_nu30": SPHERES,
+    "square_e080_nu30": SPHERES,
+    "square_e095_nu30": SPHERES,
+    "square_e090_nu10": SPHERES,
+    "square_e090_nu20": SPHERES,
+    "square_e090_nu40": SPHERES,
+    "square_e090_nu30_mu010": SPHERES,
+    "hexagonal_e090_nu30": SPHERES,
     "cylinders_e090_nu30": {"time": 600, "particles": 600},
     "cylinders_e080_nu20": {"time": 600, "particles": 600},
 }
@@ -42,8 +46,11 @@ def scene_path(case: str) -> Path:
 
 def dem_arguments(case: str, out) -> list[str]:
     opts = CASES[case]
-    return ["dem", str(scene_path(case)), "--out", str(out), "--time", str(opts["time"]),
+    args = ["dem", str(scene_path(case)), "--out", str(out), "--time", str(opts["time"]),
             "--particles", str(opts["particles"]), "--equilibrate", str(EQUILIBRATE)]
+    if "impact_speed" in opts:
+        args += ["--impact-speed", str(opts["impact_speed"])]
+    return args
 
 
 def reduce_again(case: str, out: Path) -> int:
@@ -57,7 +64,8 @@ def reduce_again(case: str, out: Path) -> int:
 
     record = json.loads((out / "dem_blocks.json").read_text())
     opts = CASES[case]
-    cell = case_from_scene(load_scene(scene_path(case)), particles=opts["particles"]).describe()
+    cell = case_from_scene(load_scene(scene_path(case)), particles=opts["particles"],
+                           impact_speed=opts.get("impact_speed", 0.5)).describe()
     if cell["flow_spheres"] != record["case"]["flow_spheres"]:
         print(f"{case}: the run in {out} is not this case's cell", file=sys.stderr)
         return 2

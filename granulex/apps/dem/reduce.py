@@ -3,7 +3,8 @@ steadiness check.
 
 Profiles (bins of sphere-centre position, as the theory's fields): ν = n π σ³/6 (n the
 number density of centres), u/U, √T/U with T = ⟨|c − u|²⟩/3 (translational granular
-temperature per unit mass), each with the standard error over the production blocks.
+temperature per unit mass, less the spread (u′h)²/36 of the mean velocity across a bin of
+width h), each with the standard error over the production blocks.
 ``y_over_H`` = (y − y₀)/H, the flow boundaries at 0 and 1 (bins beyond them hold spheres
 sitting in the hollows of a lattice wall).
 
@@ -35,12 +36,14 @@ DRIFT_RELATIVE = 0.02
 RHO_S = 6.0 / math.pi  # m/σ³ of the DEM units
 
 
-def _block_profiles(block, volume):
+def _block_profiles(block, volume, width):
     c = np.asarray(block["count"], float)
     with np.errstate(invalid="ignore", divide="ignore"):
         u = np.asarray(block["vx"]) / c
         mean2 = sum((np.asarray(block[k]) / c) ** 2 for k in ("vx", "vy", "vz"))
         T = (sum(np.asarray(block[k + k[-1]]) for k in ("vx", "vy", "vz")) / c - mean2) / 3.0
+        # the mean velocity varies across a bin: its spread (u' h)²/12 in x is not temperature
+        T -= (np.nan_to_num(np.gradient(u, width)) * width) ** 2 / 36.0
     nu = c / (block["samples"] * volume) * math.pi / 6.0
     return c, nu, u, T
 
@@ -84,7 +87,7 @@ def reduce(record: dict) -> dict:
     scalars = {k: [] for k in ("sqrtT_c_over_U", "nu_c", "slip_bottom", "slip_top", "S_bottom", "N_bottom",
                                 "S_top", "N_top", "ratio_bottom", "ratio_top")}
     for block in record["blocks"]:
-        c, nu, u, T = _block_profiles(block, volume)
+        c, nu, u, T = _block_profiles(block, volume, record["bins"]["width"])
         for k, val in (("nu", nu), ("u", u), ("T", T), ("count", c)):
             per_block[k].append(val)
         scalars["sqrtT_c_over_U"].append(math.sqrt(float(np.sum(c[centre] * T[centre]) / np.sum(c[centre]))))
