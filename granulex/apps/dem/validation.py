@@ -43,11 +43,11 @@ def variants(case: str) -> dict[str, dict]:
             for m in models:
                 rules = (("stress_ratios", "stresses") if wall.get("friction") else (None,))
                 for rule in rules:
-                    name = f"{label} | {m}" + (f" | {rule}" if rule else "")
+                    name = f"{label}; {m}" + (f"; {rule}" if rule else "")
                     out[name] = dict(keys, flux_model=m, **({"superposition": rule} if rule else {}))
     else:
         for m in models:
-            out[f"cylinders, sin θ = (d+s)/(d+σ) | {m}"] = {"flux_model": m}
+            out[f"cylinders, sin θ = (d+s)/(d+σ); {m}"] = {"flux_model": m}
     return out
 
 
@@ -59,10 +59,15 @@ def _changed(table: dict, changes: dict) -> dict:
 
 
 def folded_dem(summary: dict) -> dict:
+    """DEM values and their errors, the two walls folded. The slip's error is the larger of the
+    block estimate and half the difference between the walls: the slip relaxes with the
+    slowest (momentum-diffusion) mode of the cell, whose correlation time is not short
+    against the blocks, and the wall-to-wall difference shows it."""
     b, t = summary["walls"]
     c = summary["centre"]
+    slip_se = max(math.hypot(b["slip_over_U_se"], t["slip_over_U_se"]) / 2, abs(b["slip_over_U"] + t["slip_over_U"]) / 2)
     return {"T_c": (c["sqrtT_c_over_U"] ** 2, 2 * c["sqrtT_c_over_U"] * c["sqrtT_c_over_U_se"]),
-            "slip": ((b["slip_over_U"] - t["slip_over_U"]) / 2, math.hypot(b["slip_over_U_se"], t["slip_over_U_se"]) / 2),
+            "slip": ((b["slip_over_U"] - t["slip_over_U"]) / 2, slip_se),
             "S/N": ((t["stress_ratio"] - b["stress_ratio"]) / 2, math.hypot(b["stress_ratio_se"], t["stress_ratio_se"]) / 2),
             "nu_c": (c["nu_c"], c["nu_c_se"]),
             "N": ((b["N_over_rhosU2"] + t["N_over_rhosU2"]) / 2, math.hypot(b["N_over_rhosU2_se"], t["N_over_rhosU2_se"]) / 2)}
@@ -99,6 +104,24 @@ def all_rows(cases=None) -> list[dict]:
         if (data_dir() / case / "dem_summary.json").is_file():
             out += case_rows(case)
     return out
+
+
+def dem_table(cases=None) -> str:
+    """One line per committed DEM cell: size, run, folded results, overlap, steadiness."""
+    lines = ["| case | spheres | cell (σ) | time (σ/U) | T_c/U² | slip/U | S/N | ν_c | N/(ρ_s U²) | "
+             "max overlap (σ) | drifting | CPU (s) |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for case in cases or CASES:
+        path = data_dir() / case / "dem_summary.json"
+        if not path.is_file():
+            continue
+        s = json.loads(path.read_text())
+        d, c = folded_dem(s), s["case"]
+        drifting = [k for k, q in s["steadiness"]["quantities"].items() if not q["steady"]]
+        vals = " | ".join(f"{d[q][0]:.4g} ± {d[q][1]:.2g}" for q in QUANTITIES)
+        lines.append(f"| `{case}` | {c['flow_spheres']} | {c['Lx_over_sigma']:.3g} × {c['H_over_sigma']:.3g} × "
+                     f"{c['Lz_over_sigma']:.3g} | {s['simulated_time_sigma_over_U']:.0f} | {vals} | "
+                     f"{s['overlap_max_over_sigma']:.1e} | {', '.join(drifting) or 'none'} | {s['wall_time_s']:.0f} |")
+    return "\n".join(lines)
 
 
 def markdown(rows) -> str:
@@ -148,6 +171,40 @@ def figure(rows, path):
     return Path(path)
 
 
+def profile_figure(cases, path, options=("expansion", "quadrature")):
+    """u/U, √T/U and ν across each cell: DEM (points, ±1 standard error) and the continuum with
+    the recommended bumpiness (the lattice's arithmetic mean for ordered sphere walls) under
+    each flux model (lines)."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    from .reduce import read
+
+    cases = [c for c in cases if (data_dir() / c / "dem_summary.json").is_file()]
+    fig, axes = plt.subplots(len(cases), 3, figsize=(10, 2.3 * len(cases)), sharey=True, squeeze=False,
+                             constrained_layout=True)
+    for row, case in zip(axes, cases):
+        dem, summary = read(data_dir() / case)
+        table = tomllib.loads(scene_path(case).read_text())
+        for style, model in zip(("-", "--"), options):
+            sol = solve(Scene.from_dict(_changed(table, {"flux_model": model})))
+            cols = sol.columns()
+            for ax, key in zip(row, ("u_over_U", "sqrtT_over_U", "nu")):
+                ax.plot(cols[key], cols["y_over_H"], style, color="C0", lw=1.2, label=f"continuum, {model}")
+        for ax, key, label in zip(row, ("u_over_U", "sqrtT_over_U", "nu"), ("$u/U$", r"$\sqrt{T}/U$", r"$\nu$")):
+            ax.errorbar(dem[key], dem["y_over_H"], xerr=dem[key + "_se"], fmt="o", ms=2.5, color="C1", label="DEM")
+            ax.set_xlabel(label, fontsize=8)
+            ax.tick_params(labelsize=7)
+        row[0].set_ylabel(case, fontsize=7)
+    axes[0][0].legend(fontsize=6, loc="upper left")
+    fig.suptitle("Profiles: DEM (LAMMPS) against the continuum (scene as committed)", fontsize=9)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return Path(path)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m granulex.apps.dem.validation", description=__doc__.splitlines()[0])
     p.add_argument("--figures", default=None, help="directory for validation_options.png")
@@ -155,7 +212,7 @@ def main(argv=None) -> int:
     p.add_argument("--json", default=None, help="write the rows to this file")
     args = p.parse_args(argv)
     rows = all_rows()
-    text = markdown(rows)
+    text = dem_table() + "\n\n" + markdown(rows)
     if args.markdown:
         Path(args.markdown).write_text(text)
     else:
@@ -165,6 +222,7 @@ def main(argv=None) -> int:
     if args.figures:
         Path(args.figures).mkdir(parents=True, exist_ok=True)
         print(figure(rows, Path(args.figures) / "validation_options.png"))
+        print(profile_figure(list(CASES), Path(args.figures) / "validation_profiles.png"))
     return 0
 
 

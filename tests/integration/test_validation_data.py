@@ -1,0 +1,62 @@
+"""The committed DEM data (granulex/validation_data): physically consistent, and the continuum
+against it (docs/validation.md). The re-run of a committed case is opt-in (-m slow)."""
+
+import json
+import math
+
+import pytest
+
+from granulex.apps.dem.campaign import CASES, data_dir, dem_arguments, scene_path
+from granulex.apps.dem.engine import unavailable_reason
+from granulex.apps.dem.reduce import read
+
+COMMITTED = [c for c in CASES if (data_dir() / c / "dem_summary.json").is_file()]
+
+
+def test_every_campaign_case_is_committed_with_its_scene():
+    assert COMMITTED == list(CASES)
+    for case in CASES:
+        assert scene_path(case).is_file()
+
+
+@pytest.mark.parametrize("case", COMMITTED)
+def test_committed_cell_is_consistent(case):
+    profiles, s = read(data_dir() / case)
+    bottom, top = s["walls"]
+    # steady shear: one shear stress through the cell, so the two walls' tractions balance
+    se = math.hypot(bottom["S_over_rhosU2_se"], top["S_over_rhosU2_se"])
+    assert abs(bottom["S_over_rhosU2"] + top["S_over_rhosU2"]) <= 3.5 * se + 1e-12, case
+    # and one normal stress (no body force): N equal at both walls
+    se_n = math.hypot(bottom["N_over_rhosU2_se"], top["N_over_rhosU2_se"])
+    assert abs(bottom["N_over_rhosU2"] - top["N_over_rhosU2"]) <= 3.5 * se_n, case
+    # the symmetric cell is symmetric: S/N opposite at the two walls (the slips too, but they
+    # relax with the slowest mode of the cell and differ by more than their block errors in
+    # some cells; docs/validation.md folds them with that difference as their error)
+    se_r = math.hypot(bottom["stress_ratio_se"], top["stress_ratio_se"])
+    assert abs(bottom["stress_ratio"] + top["stress_ratio"]) <= 3.5 * se_r, case
+    assert bottom["slip_over_U"] > 0 > top["slip_over_U"]
+    assert s["overlap_max_over_sigma"] <= 1e-3, case  # rigid spheres: overlaps below 0.1 % σ
+    # the profiles hold the scene's spheres (within the bins every block saw)
+    width = s["case"]["H_over_sigma"] / round(s["case"]["H_over_sigma"] / 0.5)
+    assert sum(profiles["nu"]) * width / s["case"]["H_over_sigma"] == pytest.approx(s["case"]["nu_bar"], rel=0.02)
+    assert set(s["steadiness"]["quantities"]) >= {"sqrtT_c_over_U", "nu_c", "slip_bottom", "ratio_top"}
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(unavailable_reason() is not None, reason=f"DEM extra not usable: {unavailable_reason()}")
+def test_a_committed_case_is_reproduced(tmp_path):
+    """`granulex dem` with the campaign's options reproduces the committed cell within the
+    statistical errors (a different machine gives a different trajectory, not different
+    averages)."""
+    from granulex.apps.cli import main
+
+    case = "square_e090_nu10"
+    assert main(dem_arguments(case, tmp_path / case) + ["--quiet"]) == 0
+    new = json.loads((tmp_path / case / "dem_summary.json").read_text())
+    old = json.loads((data_dir() / case / "dem_summary.json").read_text())
+    for a, b in zip(new["walls"], old["walls"]):
+        for key in ("slip_over_U", "stress_ratio", "N_over_rhosU2"):
+            assert abs(a[key] - b[key]) <= 4 * math.hypot(a[key + "_se"], b[key + "_se"]), (key, a[key], b[key])
+    c, d = new["centre"], old["centre"]
+    assert abs(c["sqrtT_c_over_U"] - d["sqrtT_c_over_U"]) <= 4 * math.hypot(c["sqrtT_c_over_U_se"],
+                                                                            d["sqrtT_c_over_U_se"])
