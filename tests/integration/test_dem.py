@@ -161,3 +161,15 @@ def test_compare_names_a_wrong_directory(tmp_path, capsys):
     assert main(["compare", str(tmp_path), str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "DEM_DIR" in err
+
+
+def test_without_lammps_the_dem_command_says_how_to_install(tmp_path, capsys, monkeypatch):
+    from granulex.apps.dem import engine
+    from tests.integration.test_cli import _write
+
+    monkeypatch.setattr(engine, "unavailable_reason", lambda: "the Python module lammps is not installed; "
+                                                              + engine.INSTALL_HINT)
+    assert main(["dem", str(_write(tmp_path, cell())), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and 'pip install "granulex[dem]"' in err
+    assert not (tmp_path / "o").exists()

@@ -16,16 +16,17 @@ from importlib import resources
 from pathlib import Path
 
 #: case -> granulex dem options; the scenes are granulex/validation_data/<case>.toml. Sized for
-#: a shared 2-core machine at nice 10 (about 450-600 flow spheres, 500-600 σ/U); the sphere
-#: cells use a softer contact (impact speed 0.35 U for 0.1 % σ; the largest overlap measured
-#: is in each summary).
+#: a shared 2-core machine at nice 10 (about 450-600 flow spheres, 500-600 σ/U); the denser
+#: sphere cells use a softer contact (impact speed 0.35 U for 0.1 % σ), the hotter ones (dilute,
+#: or nearly elastic), where impacts are faster, the default 0.5 U; the largest overlap measured is in each summary.
 SPHERES = {"time": 500, "particles": 450, "impact_speed": 0.35}
+HOT = {"time": 500, "particles": 450, "impact_speed": 0.5}  # hotter cells: faster impacts
 CASES = {
     "square_e090_nu30": SPHERES,
     "square_e080_nu30": SPHERES,
-    "square_e095_nu30": SPHERES,
-    "square_e090_nu10": SPHERES,
-    "square_e090_nu20": SPHERES,
+    "square_e095_nu30": HOT,
+    "square_e090_nu10": HOT,
+    "square_e090_nu20": HOT,
     "square_e090_nu40": SPHERES,
     "square_e090_nu30_mu010": SPHERES,
     "hexagonal_e090_nu30": SPHERES,
@@ -92,14 +93,19 @@ def main(argv=None) -> int:
         print(f"unknown case(s) {', '.join(unknown)}; known: {', '.join(CASES)}", file=sys.stderr)
         return 2
     target = Path(args.data) if args.data else data_dir()
-    for case in args.cases:
+    failed = []
+    for case in args.cases:  # a failed case is reported and the others still run
         out = Path(args.work) / case
         code = reduce_again(case, out) if args.reduce_only else cli_main(dem_arguments(case, out))
         if code:
-            return code
+            failed.append(case)
+            continue
         (target / case).mkdir(parents=True, exist_ok=True)
         for name in KEPT:
             shutil.copyfile(out / name, target / case / name)
+    if failed:
+        print(f"campaign: {len(failed)} of {len(args.cases)} cases failed: {', '.join(failed)}", file=sys.stderr)
+        return 3
     return 0
 
 

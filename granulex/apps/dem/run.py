@@ -182,7 +182,7 @@ def run_case(case: DemCase, out_dir, *, duration: float, equilibrate: float = 0.
                 record["blocks"].append(block.to_dict())
                 block = Block(len(bins.centres))
         bar.update(every)
-        stage = "equilibrating" if k < n_equil else f"block {len(record['blocks']) + 1}/{blocks}"
+        stage = "equilibrating" if k < n_equil else f"block {min(len(record['blocks']) + 1, blocks)}/{blocks}"
         bar.set_postfix_str(stage, refresh=False)
     bar.close()
     record["wall_time_s"] = clock.perf_counter() - started

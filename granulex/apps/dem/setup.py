@@ -48,7 +48,7 @@ from ...core.errors import SceneError
 WALL_MASS = 1.0e6  # frozen wall spheres: effectively infinite mass for the contact law
 STEPS_PER_CONTACT = 25
 RANDOM_COVERAGE_LIMIT = 0.49  # 90 % of the jamming coverage of random sequential adsorption
-MIN_SITE_SPACING = 1.02  # initial flow lattice: spheres 2 % apart
+MIN_SITE_SPACING = 1.0  # initial flow lattice: sites at least one diameter apart (no overlap)
 ROW_SPACING = 0.1  # cylinder rows: sphere spacing along the axis, in units of d
 
 
@@ -260,11 +260,11 @@ def _random_sequential(wall: WallSpec, Lx, Lz, rng):
 
 
 def flow_sphere_centres(case: DemCase, rng) -> np.ndarray:
-    """N flow spheres on random sites of a simple cubic lattice (spacing ≥ 1.02σ) spanning the
-    sphere-centre region between the flow boundaries."""
+    """N flow spheres on random sites of a simple cubic lattice (spacing ≥ σ: no overlaps)
+    spanning the sphere-centre region between the flow boundaries."""
     y0, y1 = case.y_flow
-    nx, nz = int(case.Lx // MIN_SITE_SPACING), int(case.Lz // MIN_SITE_SPACING)
-    ny = int((y1 - y0) // MIN_SITE_SPACING) + 1
+    nx, nz = int(case.Lx / MIN_SITE_SPACING + 1e-9), int(case.Lz / MIN_SITE_SPACING + 1e-9)
+    ny = int((y1 - y0) / MIN_SITE_SPACING + 1e-9) + 1
     if nx * ny * nz < case.n_flow:
         raise SceneError("flow.mean_volume_fraction", case.nu_bar,
                          f"a volume fraction the DEM bridge can insert on a lattice ({nx * ny * nz} sites for "

@@ -109,7 +109,7 @@ def all_rows(cases=None) -> list[dict]:
 def dem_table(cases=None) -> str:
     """One line per committed DEM cell: size, run, folded results, overlap, steadiness."""
     lines = ["| case | spheres | cell (σ) | time (σ/U) | T_c/U² | slip/U | S/N | ν_c | N/(ρ_s U²) | "
-             "max overlap (σ) | drifting | CPU (s) |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "max overlap (σ) | drifting | wall time (s) |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for case in cases or CASES:
         path = data_dir() / case / "dem_summary.json"
         if not path.is_file():
