@@ -28,6 +28,10 @@ from ._generated import bumpy_kernels, sphere_kernels
 
 SQRT_2_PI = np.sqrt(2.0 / np.pi)
 FLUX_MODELS = ("expansion", "quadrature")
+#: the flux model of a wall table that names none: the thesis's closed forms. The quadrature is
+#: closer to the DEM cells of docs/validation.md on average (T_c, slip and S/N) but not in every
+#: cell, and the bundled thesis examples are built on the closed forms; see that page.
+DEFAULT_FLUX_MODEL = "expansion"
 RULES = ("stress_ratios", "stresses")
 ARRANGEMENTS = ("random", "square", "hexagonal")
 BUMPINESS = ("arithmetic", "circumferential")
@@ -202,7 +206,7 @@ class BumpyFrictionlessWall(_Bumps):
         check_keys(t, keys or cls.keys, prefix)
         d, s = _bump_lengths(prefix, t, particles)
         e, given = _restitution(prefix, t), _sin_theta_given(prefix, t)
-        model = _choice(prefix, t, "flux_model", FLUX_MODELS, "expansion")
+        model = _choice(prefix, t, "flux_model", FLUX_MODELS, DEFAULT_FLUX_MODEL)
         try:
             return cls(d, s, e, given, model)
         except SceneError as err:
@@ -354,7 +358,7 @@ class SphereBumpsWall(_Bumps):
         given = _sin_theta_given(prefix, t)
         if given is not None and bumpiness is not None:
             raise SceneError(f"{prefix}.sin_theta", given, "either sin_theta or bumpiness, not both")
-        model, e = _choice(prefix, t, "flux_model", FLUX_MODELS, "expansion"), _restitution(prefix, t)
+        model, e = _choice(prefix, t, "flux_model", FLUX_MODELS, DEFAULT_FLUX_MODEL), _restitution(prefix, t)
         try:
             return cls(d, s, e, given, model, arrangement, bumpiness)
         except SceneError as err:

@@ -60,3 +60,46 @@ def test_a_committed_case_is_reproduced(tmp_path):
     c, d = new["centre"], old["centre"]
     assert abs(c["sqrtT_c_over_U"] - d["sqrtT_c_over_U"]) <= 4 * math.hypot(c["sqrtT_c_over_U_se"],
                                                                             d["sqrtT_c_over_U_se"])
+
+
+def _errors(case, **changes):
+    from granulex.apps.dem.validation import _changed, folded_continuum, folded_dem
+    from granulex.io.api import solve
+    from granulex.io.scene import Scene
+    import tomllib
+
+    table = tomllib.loads(scene_path(case).read_text())
+    cont = folded_continuum(solve(Scene.from_dict(_changed(table, changes))))
+    dem = folded_dem(json.loads((data_dir() / case / "dem_summary.json").read_text()))
+    return {q: ((cont[q] - dem[q][0]) / abs(dem[q][0]), dem[q][1] / abs(dem[q][0])) for q in dem}
+
+
+SQUARE_FRICTIONLESS = [c for c in COMMITTED if c.startswith("square_") and "_mu" not in c]
+
+
+@pytest.mark.parametrize("case", SQUARE_FRICTIONLESS)
+def test_lattice_bumpiness_beats_the_minimum_sin_theta(case):
+    """Issue 11: sin θ = (d + s)/(d + σ), the minimum over the lattice, puts T_c far too low and
+    the slip far too high; the lattice's arithmetic mean (arrangement = "square") is closer to
+    DEM in both, under either flux model."""
+    for model in ("expansion", "quadrature"):
+        minimum = _errors(case, arrangement="random", flux_model=model)
+        lattice = _errors(case, arrangement="square", flux_model=model)
+        for q in ("T_c", "slip"):
+            assert abs(lattice[q][0]) < abs(minimum[q][0]), (case, model, q, lattice[q], minimum[q])
+
+
+TARGETS = {"T_c": 0.10, "slip": 0.10, "S/N": 0.05}  # issue 11, frictionless cells
+E090_SQUARE = [c for c in SQUARE_FRICTIONLESS if c.startswith("square_e090_")]
+
+
+@pytest.mark.parametrize("case", E090_SQUARE)
+def test_square_lattice_scene_meets_the_targets_at_e_0p9(case):
+    """The committed scene as a user writes it (arrangement = "square", the arithmetic mean of
+    §4.2.2) with flux_model = "quadrature" is within 10 % of DEM in T_c and slip and 5 % in
+    S/N, each widened by twice the DEM value's own relative standard error, for e = 0.9 at
+    every ν̄ (docs/validation.md gives the e = 0.8 and 0.95 cells, where it is not)."""
+    errors = _errors(case, flux_model="quadrature")
+    for q, target in TARGETS.items():
+        err, se = errors[q]
+        assert abs(err) <= target + 2 * se, (case, q, err, se)

@@ -24,10 +24,10 @@ HOT = {"time": 500, "particles": 450, "impact_speed": 0.5}  # hotter cells: fast
 CASES = {
     "square_e090_nu30": SPHERES,
     "square_e080_nu30": SPHERES,
-    "square_e095_nu30": HOT,
+    "square_e095_nu30": dict(HOT, time=1000),  # 500 σ/U left √T_c drifting by 7 %
     "square_e090_nu10": HOT,
     "square_e090_nu20": HOT,
-    "square_e090_nu40": SPHERES,
+    "square_e090_nu40": dict(SPHERES, time=1000),  # likewise, 6 %
     "square_e090_nu30_mu010": SPHERES,
     "hexagonal_e090_nu30": SPHERES,
     "cylinders_e090_nu30": {"time": 600, "particles": 600},

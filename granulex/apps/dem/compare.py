@@ -133,8 +133,8 @@ def plot(dem_cols, cols, rows, path, title=""):
     axes[0].legend(fontsize=8, loc="upper left")
     text = "\n".join(f"{r['quantity']}: {100 * r['relative_error']:+.1f}%" for r in rows
                      if r["quantity"].split()[0] in ("T_c/U^2", "slip/U", "S/N", "nu_c"))
-    axes[2].text(0.98, 0.5, text, transform=axes[2].transAxes, ha="right", va="center", fontsize=7,
-                 bbox={"fc": "w", "alpha": 0.8})
+    axes[0].text(0.97, 0.03, text, transform=axes[0].transAxes, ha="right", va="bottom", fontsize=7,
+                 bbox={"fc": "w", "alpha": 0.8})  # the lower right of the u panel is empty in a shear cell
     fig.suptitle(title, fontsize=9)
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -108,18 +108,24 @@ def all_rows(cases=None) -> list[dict]:
 
 def dem_table(cases=None) -> str:
     """One line per committed DEM cell: size, run, folded results, overlap, steadiness."""
-    lines = ["| case | spheres | cell (σ) | time (σ/U) | T_c/U² | slip/U | S/N | ν_c | N/(ρ_s U²) | "
-             "max overlap (σ) | drifting | wall time (s) |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    from .reduce import read
+
+    lines = ["| case | spheres | cell (σ) | time (σ/U) | T_c/U² | slip/U | S/N | ν_c | N/(ρ_s U²) | v/√T at the wall | "
+             "max overlap (σ) | drifting | wall time (s) |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for case in cases or CASES:
         path = data_dir() / case / "dem_summary.json"
         if not path.is_file():
             continue
-        s = json.loads(path.read_text())
+        profiles, s = read(path.parent)
         d, c = folded_dem(s), s["case"]
+        near = [(0.0 <= y <= 1.0 / c["H_over_sigma"]) or (1.0 - 1.0 / c["H_over_sigma"] <= y <= 1.0)
+                for y in profiles["y_over_H"]]
+        w_wall = sum(w for w, k in zip(profiles["sqrtT_over_U"], near) if k) / sum(near)
         drifting = [k for k, q in s["steadiness"]["quantities"].items() if not q["steady"]]
         vals = " | ".join(f"{d[q][0]:.4g} ± {d[q][1]:.2g}" for q in QUANTITIES)
         lines.append(f"| `{case}` | {c['flow_spheres']} | {c['Lx_over_sigma']:.3g} × {c['H_over_sigma']:.3g} × "
                      f"{c['Lz_over_sigma']:.3g} | {s['simulated_time_sigma_over_U']:.0f} | {vals} | "
+                     f"{d['slip'][0] / w_wall:.2f} | "
                      f"{s['overlap_max_over_sigma']:.1e} | {', '.join(drifting) or 'none'} | {s['wall_time_s']:.0f} |")
     return "\n".join(lines)
 
