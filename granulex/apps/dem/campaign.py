@@ -24,10 +24,10 @@ HOT = {"time": 500, "particles": 450, "impact_speed": 0.5}  # hotter cells: fast
 CASES = {
     "square_e090_nu30": SPHERES,
     "square_e080_nu30": SPHERES,
-    "square_e095_nu30": dict(HOT, time=1000),  # 500 σ/U left √T_c drifting by 7 %
+    "square_e095_nu30": HOT,
     "square_e090_nu10": HOT,
     "square_e090_nu20": HOT,
-    "square_e090_nu40": dict(SPHERES, time=1000),  # likewise, 6 %
+    "square_e090_nu40": SPHERES,
     "square_e090_nu30_mu010": SPHERES,
     "hexagonal_e090_nu30": SPHERES,
     "cylinders_e090_nu30": {"time": 600, "particles": 600},
@@ -73,7 +73,10 @@ def reduce_again(case: str, out: Path) -> int:
     record["case"] = cell
     (out / "dem_blocks.json").write_text(json.dumps(record))
     provenance = json.loads((out / "dem_summary.json").read_text()).get("provenance", {})
-    provenance.update(command="granulex " + " ".join(dem_arguments(case, out)), scene=str(scene_path(case)))
+    relative = f"granulex/validation_data/{case}.toml"  # as in the repository, not this machine's paths
+    args = dem_arguments(case, "DIR")
+    args[1] = relative
+    provenance.update(command="granulex " + " ".join(args), scene=relative)
     write(reduce(record), record, out, provenance)
     return 0
 
