@@ -56,9 +56,9 @@ def _couette(**wall):
 
 @pytest.mark.parametrize("change,field,hint", [
     ({"frcition": 0.1}, "walls.bottom.frcition", "did you mean 'friction'"),  # silently dropped before
-    ({"lattice": "square"}, "walls.bottom.lattice", "no such field"),
-    ({"type": "bumpy_frictionless", "arrangement": "square"}, "walls.bottom.arrangement", "no such field"),
-    ({"type": "flat", "bump_diameter": "2 mm"}, "walls.bottom.bump_diameter", "no such field"),
+    ({"lattice": "square"}, "walls.bottom.lattice", "unknown key"),
+    ({"type": "bumpy_frictionless", "arrangement": "square"}, "walls.bottom.arrangement", "unknown key"),
+    ({"type": "flat", "bump_diameter": "2 mm"}, "walls.bottom.bump_diameter", "unknown key"),
 ])
 def test_issue_examples_fail_with_exit_2(tmp_path, capsys, change, field, hint):
     d = _couette(**change)

@@ -17,14 +17,18 @@ import os
 import sys
 from functools import cache
 
-from ...core.errors import GranulexError
+from ...core.errors import InputError
 
 MPI_SONAME = "libmpi.so.12"
 INSTALL_HINT = 'pip install "granulex[dem]" (PyPI lammps and mpich)'
 
 
-class DemUnavailable(GranulexError):
-    """The ``dem`` extra is not installed, or its libraries cannot be loaded."""
+class DemUnavailable(InputError):
+    """The ``dem`` extra is not installed, or its libraries cannot be loaded (bad input to
+    ``granulex dem``: one line and exit code 2)."""
+
+    def __init__(self, reason: str):
+        super().__init__("granulex dem", "LAMMPS", f"a usable LAMMPS: {reason}")
 
 
 def mpi_library_dir() -> str | None:

@@ -75,8 +75,8 @@ def _initial_velocities(case: DemCase, pos, rng, initial):
     y0, _ = case.y_flow
     xi = np.clip((pos[:, 1] - y0) / case.H, 0.0, 1.0)
     if initial is not None:
-        u = np.interp(xi, initial.x_over_H, initial.u_over_U)
-        w = np.interp(xi, initial.x_over_H, initial.sqrtT_over_U)
+        u = np.interp(xi, initial.y_over_H, initial.u_over_U)
+        w = np.interp(xi, initial.y_over_H, initial.sqrtT_over_U)
     else:
         a, b = case.walls[0].velocity, case.walls[1].velocity
         u, w = a + (b - a) * xi, np.full_like(xi, 0.1)
