@@ -17,6 +17,11 @@ def set_quiet(quiet: bool) -> None:
     _quiet = bool(quiet)
 
 
+def quiet() -> bool:
+    """Whether progress is silenced (``granulex --quiet``)."""
+    return _quiet
+
+
 def steps(items, desc: str, label=str):
     """Iterate over ``items`` showing progress: a tqdm bar when stderr is a terminal, else a
     line "desc [k/n] label(item)" as each step starts; nothing when quiet."""

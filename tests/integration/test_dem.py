@@ -127,8 +127,9 @@ def test_tiny_dem_run_and_comparison(tmp_path, capsys):
 
     scene = _write(tmp_path, cell())
     out = tmp_path / "dem"
-    assert main(["dem", str(scene), "--out", str(out), "--time", "12", "--particles", "200", "--quiet",
-                 "--blocks", "4"]) == 0
+    assert main(["dem", str(scene), "--out", str(out), "--time", "12", "--particles", "200", "--blocks", "4"]) == 0
+    progress = [line for line in capsys.readouterr().err.splitlines() if "% of" in line]
+    assert len(progress) >= 9 and "100 %" in progress[-1]  # off a terminal: a line per tenth of the run
     summary = json.loads((out / "dem_summary.json").read_text())
     with open(out / "dem_profiles.csv") as fh:
         rows = list(csv.DictReader(fh))

@@ -51,7 +51,7 @@ def test_a_committed_case_is_reproduced(tmp_path):
     from granulex.apps.cli import main
 
     case = "square_e090_nu10"
-    assert main(dem_arguments(case, tmp_path / case) + ["--quiet"]) == 0
+    assert main(["--quiet"] + dem_arguments(case, tmp_path / case)) == 0
     new = json.loads((tmp_path / case / "dem_summary.json").read_text())
     old = json.loads((data_dir() / case / "dem_summary.json").read_text())
     for a, b in zip(new["walls"], old["walls"]):

@@ -26,6 +26,7 @@ def _positive(kind):
 def dem_command(args) -> int:
     from ...io.api import solve
     from ...io.scene import load_scene
+    from ..progress import quiet
     from .engine import DemUnavailable, unavailable_reason
     from .reduce import reduce, write
     from .run import run_case
@@ -47,7 +48,7 @@ def dem_command(args) -> int:
           f"{case.Lz:.4g} sigma (H between flow boundaries), dt = {case.dt:.3g} sigma/U, "
           f"{args.time:g} sigma/U ({round(args.time / case.dt):,} steps)")
     record = run_case(case, out, duration=args.time, equilibrate=args.equilibrate, blocks=args.blocks,
-                      sample_interval=args.sample_interval, initial=initial, progress=not args.quiet)
+                      sample_interval=args.sample_interval, initial=initial, progress=not quiet())
     reduced = reduce(record)
     options = {"time": args.time, "particles": args.particles, "size": args.size, "equilibrate": args.equilibrate,
                "blocks": args.blocks, "sample-interval": args.sample_interval, "overlap": args.overlap,
@@ -100,7 +101,6 @@ def add_parsers(sub) -> None:
                      help="impact speed in U that sets the stiffness (default 0.5: the walls' speed about the "
                           "mid-plane)")
     dem.add_argument("--seed", type=int, default=1)
-    dem.add_argument("--quiet", action="store_true", help="no progress bar")
     dem.set_defaults(func=dem_command)
     cmp = sub.add_parser("compare", help="tabulate and plot a continuum solution against a DEM run")
     cmp.add_argument("dem_dir", help="output directory of granulex dem")

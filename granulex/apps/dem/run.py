@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 import time as clock
 from pathlib import Path
 
@@ -160,7 +161,7 @@ def run_case(case: DemCase, out_dir, *, duration: float, equilibrate: float = 0.
               "steps_per_sample": every, "sample_interval": every * case.dt, "equilibration_samples": n_equil,
               "blocks": [], "overlap_max": 0.0, "lammps_version": lmp.version()}
     total_steps = n_samples * every
-    bar = _progress(total_steps, progress, case.title)
+    bar = _Progress(total_steps, progress, case.title)
     block = Block(len(bins.centres))
     started = clock.perf_counter()
     lmp.command("run 0")
@@ -181,9 +182,7 @@ def run_case(case: DemCase, out_dir, *, duration: float, equilibrate: float = 0.
             if block.samples == per_block and len(record["blocks"]) < blocks:
                 record["blocks"].append(block.to_dict())
                 block = Block(len(bins.centres))
-        bar.update(every)
-        stage = "equilibrating" if k < n_equil else f"block {min(len(record['blocks']) + 1, blocks)}/{blocks}"
-        bar.set_postfix_str(stage, refresh=False)
+        bar.update(every, "equilibrating" if k < n_equil else f"block {min(len(record['blocks']) + 1, blocks)}/{blocks}")
     bar.close()
     record["wall_time_s"] = clock.perf_counter() - started
     record["time_steps"] = total_steps
@@ -197,8 +196,33 @@ def _overlap_now(case, x, types) -> float:
     return max_overlap(case, x[types == 1], [x[types == 2], x[types == 3]])
 
 
-def _progress(total, enabled, title):
-    from tqdm import tqdm
+class _Progress:
+    """The run's progress: a tqdm bar on a terminal, else a plain line at every tenth of the
+    run (logs stay readable); nothing when disabled (``granulex --quiet``)."""
 
-    return tqdm(total=total, disable=not enabled, unit="step", unit_scale=True, desc=(title or "DEM")[:40],
-                mininterval=1.0)
+    def __init__(self, total, enabled, title):
+        self.total, self.done, self.enabled, self.title = total, 0, enabled, (title or "DEM")[:40]
+        self.bar = None
+        self.stage = ""
+        self.next_line = total / 10.0
+        self.started = clock.perf_counter()
+        if enabled and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, unit="step", unit_scale=True, desc=self.title, mininterval=1.0,
+                            file=sys.stderr)
+
+    def update(self, steps, stage):
+        self.done += steps
+        if self.bar is not None:
+            self.bar.update(steps)
+            self.bar.set_postfix_str(stage, refresh=False)
+        elif self.enabled and self.done >= self.next_line:
+            self.next_line += self.total / 10.0
+            rate = self.done / max(clock.perf_counter() - self.started, 1e-9)
+            print(f"{self.title}: {100 * self.done / self.total:3.0f} % of {self.total:,} steps ({stage}), "
+                  f"{rate:,.0f} steps/s", file=sys.stderr, flush=True)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
