@@ -82,6 +82,8 @@ def describe(name: str) -> str:
         parameters = _parameters(cls)
         if parameters:
             lines.append("  parameters: " + ", ".join(parameters))
+        if getattr(cls, "keys", ()):  # a wall's or geometry's scene table (strict: nothing else)
+            lines.append("  table keys: " + ", ".join(cls.keys))
         lines.append("")
         lines += ["  " + line for line in plain(inspect.getdoc(cls) or "").splitlines()]
         blocks.append("\n".join(lines).rstrip())

@@ -97,3 +97,10 @@ def test_issue_examples_that_now_mean_something(tmp_path):
     described = summary["provenance"]["walls"]
     assert described[0]["friction"] == 0.1 and described[0]["arrangement"] == "square"
     assert described[1]["sin_theta_source"] == "given"
+
+
+def test_show_lists_a_walls_table_keys(capsys):
+    assert main(["show", "bumpy_spheres"]) == 0
+    line = next(x for x in capsys.readouterr().out.splitlines() if "table keys:" in x)
+    for key in ("arrangement", "bumpiness", "sin_theta", "flux_model", "friction", "superposition"):
+        assert key in line
