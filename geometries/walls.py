@@ -6,7 +6,8 @@ All functions are dimensionless (velocities in U; see
 wall relative to the flow; ``w = √T``. Every bumpy wall offers two flux models: the closed
 forms of the thesis (``flux_model = "expansion"``, the default: (2.20)-(2.21) for cylinders,
 (2.24)-(2.25) for spheres, generated kernels) and the collision integrals (2.1)-(2.2)
-evaluated by quadrature without their expansions (``"quadrature"``, geometries/wall_quadrature.py).
+evaluated by quadrature without their expansions (``"quadrature"``, geometries/wall_quadrature.py;
+the default of ordered sphere walls, which docs/validation.md measured against DEM).
 """
 
 from __future__ import annotations
@@ -28,10 +29,14 @@ from ._generated import bumpy_kernels, sphere_kernels
 
 SQRT_2_PI = np.sqrt(2.0 / np.pi)
 FLUX_MODELS = ("expansion", "quadrature")
-#: the flux model of a wall table that names none: the thesis's closed forms. The quadrature is
-#: closer to the DEM cells of docs/validation.md on average (T_c, slip and S/N) but not in every
-#: cell, and the bundled thesis examples are built on the closed forms; see that page.
+#: the flux model of a wall table that names none: the thesis's closed forms, on which the
+#: bundled thesis examples and figures are built. The quadrature is closer to the DEM cells of
+#: docs/validation.md on average (T_c, slip and S/N), but not in every cell.
 DEFAULT_FLUX_MODEL = "expansion"
+#: ... except on ordered sphere walls (arrangement = "square" or "hexagonal", new with the DEM
+#: comparison and used by no thesis example), where the quadrature is closer to DEM in T_c in
+#: 7 of the 8 lattice cells of docs/validation.md: there the default is the quadrature.
+ORDERED_FLUX_MODEL = "quadrature"
 RULES = ("stress_ratios", "stresses")
 ARRANGEMENTS = ("random", "square", "hexagonal")
 BUMPINESS = ("arithmetic", "circumferential")
@@ -46,6 +51,12 @@ SPHERE_KEYS = BUMPY_KEYS + ("arrangement", "bumpiness")
 def _restitution(prefix, t):
     return units.number(f"{prefix}.restitution", t.get("restitution", 1.0), low=0, high=1, low_open=True,
                         what="a coefficient of restitution")
+
+
+def default_flux_model(arrangement: str = "random") -> str:
+    """The flux model of a bumpy wall that names none: the quadrature on an ordered sphere wall
+    (validated against DEM), the closed forms elsewhere (the thesis's)."""
+    return ORDERED_FLUX_MODEL if arrangement in ("square", "hexagonal") else DEFAULT_FLUX_MODEL
 
 
 def _choice(prefix, t, key, options, default):
@@ -268,13 +279,15 @@ class SphereBumpsWall(_Bumps):
     ``"square"`` or ``"hexagonal"`` (ordered walls, §4.2.2): :func:`lattice_sin_theta` with
     ``bumpiness`` "arithmetic" (default) or "circumferential"; or a given ``sin_theta``.
     Valid, as (2.20)-(2.21), for sin θ = O(ε^¼), v/√(2T) = O(1), 1 − e_w = O(ε).
+    Flux model: an ordered wall that names none uses the quadrature (closer to DEM,
+    docs/validation.md), a random one the closed forms (:func:`default_flux_model`).
     """
 
     bump_diameter: float
     gap: float
     restitution: float
     sin_theta_given: float | None = None
-    flux_model: str = "expansion"
+    flux_model: str | None = None  # None: default_flux_model(arrangement)
     arrangement: str = "random"
     bumpiness: str | None = None
     _quadrature: object = field(init=False, default=None, eq=False, repr=False)
@@ -293,6 +306,8 @@ class SphereBumpsWall(_Bumps):
                              "has sin θ = (d + s)/(d + σ), Eqs. 2.24-2.25)")
         if self.bumpiness is not None and self.sin_theta_given is not None:
             raise SceneError("sin_theta", self.sin_theta_given, "either sin_theta or bumpiness, not both")
+        if self.flux_model is None:
+            object.__setattr__(self, "flux_model", default_flux_model(self.arrangement))
         object.__setattr__(self, "_sin_theta", self._lattice_sin_theta())
         self._check()
 
@@ -358,7 +373,8 @@ class SphereBumpsWall(_Bumps):
         given = _sin_theta_given(prefix, t)
         if given is not None and bumpiness is not None:
             raise SceneError(f"{prefix}.sin_theta", given, "either sin_theta or bumpiness, not both")
-        model, e = _choice(prefix, t, "flux_model", FLUX_MODELS, DEFAULT_FLUX_MODEL), _restitution(prefix, t)
+        model = _choice(prefix, t, "flux_model", FLUX_MODELS, default_flux_model(arrangement))
+        e = _restitution(prefix, t)
         try:
             return cls(d, s, e, given, model, arrangement, bumpiness)
         except SceneError as err:

@@ -95,11 +95,12 @@ E090_SQUARE = [c for c in SQUARE_FRICTIONLESS if c.startswith("square_e090_")]
 
 @pytest.mark.parametrize("case", E090_SQUARE)
 def test_square_lattice_scene_meets_the_targets_at_e_0p9(case):
-    """The committed scene as a user writes it (arrangement = "square", the arithmetic mean of
-    §4.2.2) with flux_model = "quadrature" is within 10 % of DEM in T_c and slip and 5 % in
-    S/N, each widened by twice the DEM value's own relative standard error, for e = 0.9 at
-    every ν̄ (docs/validation.md gives the e = 0.8 and 0.95 cells, where it is not)."""
-    errors = _errors(case, flux_model="quadrature")
+    """The committed scene as a user writes it (arrangement = "square": the arithmetic mean of
+    §4.2.2 and, by default on an ordered wall, flux_model = "quadrature"; nothing else) is
+    within 10 % of DEM in T_c and slip and 5 % in S/N, each widened by twice the DEM value's
+    own relative standard error, for e = 0.9 at every ν̄ (docs/validation.md gives the e = 0.8
+    and 0.95 cells, where it is not)."""
+    errors = _errors(case)
     for q, target in TARGETS.items():
         err, se = errors[q]
         assert abs(err) <= target + 2 * se, (case, q, err, se)

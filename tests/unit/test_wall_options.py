@@ -67,9 +67,31 @@ def test_ordered_walls_from_a_table(arrangement, bumpiness, expected):
     assert wall.sin_theta == pytest.approx(expected, rel=1e-5)
     d = wall.describe()
     assert d["sin_theta"] == wall.sin_theta and d["sin_theta_min"] == 0.5 and d["arrangement"] == arrangement
-    # the fluxes are those of the cap model with that sin θ
-    same = SphereBumpsWall(1.0, 0.0, 0.9, sin_theta_given=wall.sin_theta)
+    # the fluxes are those of the cap model with that sin θ (an ordered wall: the quadrature by default)
+    assert d["flux_model"] == "quadrature"
+    same = SphereBumpsWall(1.0, 0.0, 0.9, sin_theta_given=wall.sin_theta, flux_model="quadrature")
     assert wall.stress_ratio(0.4, 0.2) == pytest.approx(same.stress_ratio(0.4, 0.2), rel=1e-14)
+
+
+@pytest.mark.parametrize("type_,extra,model", [
+    ("bumpy_spheres", {}, "expansion"), ("bumpy_spheres", {"arrangement": "random"}, "expansion"),
+    ("bumpy_spheres", {"arrangement": "square"}, "quadrature"), ("bumpy_spheres", {"arrangement": "hexagonal"}, "quadrature"),
+    ("bumpy_spheres", {"arrangement": "square", "flux_model": "expansion"}, "expansion"),
+    ("bumpy_spheres", {"flux_model": "quadrature"}, "quadrature"),
+    ("bumpy", {}, "expansion"), ("bumpy_frictionless", {}, "expansion")])
+def test_default_flux_model(type_, extra, model):
+    # the closed forms of the thesis, except on ordered sphere walls, where the quadrature is
+    # the one closer to DEM (docs/validation.md); a given flux_model always wins
+    wall = registry.resolve("granulex.walls", type_).from_table(table(type=type_, **extra), "walls.top", SIGMA)
+    assert wall.describe()["flux_model"] == model
+    bumps = wall.bumps if hasattr(wall, "bumps") else wall
+    v, w = np.array([0.3, 1.5]), 0.4
+    ref = type(bumps)(1.0, 0.0, 0.9, sin_theta_given=bumps.sin_theta, flux_model=model)
+    assert np.allclose(wall.stress_ratio(v, w), ref.stress_ratio(v, w), rtol=1e-13, atol=0)
+    assert np.allclose(wall.energy_flux(v, w), ref.energy_flux(v, w), rtol=1e-13, atol=0)
+    if "arrangement" in extra:  # the constructor resolves the default the same way
+        assert SphereBumpsWall(1.0, 0.0, 0.9, arrangement=extra["arrangement"],
+                               flux_model=extra.get("flux_model")).flux_model == model
 
 
 @pytest.mark.parametrize("extra,field", [
