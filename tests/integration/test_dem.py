@@ -145,6 +145,8 @@ def test_tiny_dem_run_and_comparison(tmp_path, capsys):
     assert bottom["slip_over_U"] > 0 > top["slip_over_U"]
     assert bottom["stress_ratio"] < 0 < top["stress_ratio"] and bottom["N_over_rhosU2"] > 0 < top["N_over_rhosU2"]
     assert bottom["S_Pa"] == pytest.approx(bottom["S_over_rhosU2"] * 2500 * 1.0**2)
+    # the start is recorded: the scene's continuum solution (ordered walls: the quadrature by default)
+    assert summary["provenance"]["start"]["flux_models"] == ["quadrature", "quadrature"]
     assert "steady" in summary["steadiness"] and len(summary["steadiness"]["quantities"]["nu_c"]["blocks"]) == 4
     assert (out / "dem_profiles.png").stat().st_size > 0
     sol = tmp_path / "sol"

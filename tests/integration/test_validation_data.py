@@ -45,21 +45,33 @@ def test_committed_cell_is_consistent(case):
 @pytest.mark.slow
 @pytest.mark.skipif(unavailable_reason() is not None, reason=f"DEM extra not usable: {unavailable_reason()}")
 def test_a_committed_case_is_reproduced(tmp_path):
-    """`granulex dem` with the campaign's options reproduces the committed cell within the
+    """`granulex dem` with the campaign's options reproduces a committed cell within the
     statistical errors (a different machine gives a different trajectory, not different
-    averages)."""
-    from granulex.apps.cli import main
+    averages). The spheres start as the committed run's did, from the scene's continuum
+    solution with the closed-form walls (the default when the campaign ran): this dense,
+    dissipative cell still remembers its start after 500 σ/U (started from the quadrature's
+    hotter profile, its T_c came out 4.5 standard errors higher and still falling;
+    docs/validation.md). About 4 minutes."""
+    import tomllib
 
-    case = "square_e090_nu10"
-    assert main(["--quiet"] + dem_arguments(case, tmp_path / case)) == 0
+    from granulex.apps.cli import main
+    from granulex.apps.dem.validation import _changed
+
+    from .test_cli import _write
+
+    case = "square_e080_nu30"
+    start = _write(tmp_path, _changed(tomllib.loads(scene_path(case).read_text()), {"flux_model": "expansion"}))
+    args = dem_arguments(case, tmp_path / case)
+    args[1] = str(start)
+    assert main(["--quiet"] + args) == 0
     new = json.loads((tmp_path / case / "dem_summary.json").read_text())
     old = json.loads((data_dir() / case / "dem_summary.json").read_text())
     for a, b in zip(new["walls"], old["walls"]):
         for key in ("slip_over_U", "stress_ratio", "N_over_rhosU2"):
             assert abs(a[key] - b[key]) <= 4 * math.hypot(a[key + "_se"], b[key + "_se"]), (key, a[key], b[key])
     c, d = new["centre"], old["centre"]
-    assert abs(c["sqrtT_c_over_U"] - d["sqrtT_c_over_U"]) <= 4 * math.hypot(c["sqrtT_c_over_U_se"],
-                                                                            d["sqrtT_c_over_U_se"])
+    for key in ("sqrtT_c_over_U", "nu_c"):
+        assert abs(c[key] - d[key]) <= 4 * math.hypot(c[key + "_se"], d[key + "_se"]), (key, c[key], d[key])
 
 
 def _errors(case, **changes):

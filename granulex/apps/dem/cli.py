@@ -55,7 +55,12 @@ def dem_command(args) -> int:
                "impact-speed": args.impact_speed, "seed": args.seed}
     command = " ".join(["granulex dem", str(args.scene), "--out", str(args.out)]
                        + [f"--{k} {v}" for k, v in options.items() if v is not None])
-    provenance = {"command": command, "scene": str(args.scene)}
+    # the start matters: a dense, dissipative cell still remembers it after 500 σ/U
+    # (docs/validation.md), so the summary says which continuum profile the spheres started from
+    start = ({"profile": "linear"} if initial is None else
+             {"profile": "continuum solution of the scene", "flux_models": [w.get("flux_model") for w in
+                                                                         initial.summary()["provenance"]["walls"]]})
+    provenance = {"command": command, "scene": str(args.scene), "start": start}
     write(reduced, record, out, provenance)
     c = reduced["centre"]
     print(f"  sqrt(T_c)/U = {c['sqrtT_c_over_U']:.4f} +- {c['sqrtT_c_over_U_se']:.4f}, nu_c = {c['nu_c']:.4f}; "
