@@ -1,5 +1,6 @@
-"""The command line of granulex: run, sweep, design, examples, show, verify, bench, figure, and the
-measurement commands of Chapter 6 (camera-window, measure, synth, track: granulex.apps.measure).
+"""The command line of granulex: run, sweep, design, examples, show, verify, bench, figure, dem,
+compare, and the measurement commands of Chapter 6 (camera-window, measure, synth, track:
+granulex.apps.measure).
 
 Every failure is one line on stderr and an exit code (EXIT_CODES); ``--debug`` shows the
 traceback of an internal error instead.
@@ -22,6 +23,7 @@ from ..io.api import positive_tolerance, solve
 from ..io.examples import example_names, example_path, example_summary
 from ..io.scene import intervals, load_scene
 from . import catalogue
+from .dem.cli import add_parsers as dem_parsers
 from .figures import FIGURES
 from .paths import output_directory, output_file
 from .progress import set_quiet, steps
@@ -333,6 +335,7 @@ def build_parser() -> argparse.ArgumentParser:
         mp = sub.add_parser(name, help=text, **common)
         add_arguments(name, mp)
         mp.set_defaults(func=_measurement(name))
+    dem_parsers(sub)  # granulex dem, granulex compare (granulex.apps.dem)
     return p
 
 

@@ -18,6 +18,11 @@ def set_quiet(quiet: bool) -> None:
     _quiet = bool(quiet)
 
 
+def quiet() -> bool:
+    """Whether progress is silenced (``granulex --quiet``)."""
+    return _quiet
+
+
 class Progress:
     """``with Progress(total, desc, done=k) as p: p.advance(label)`` for each step: a tqdm bar
     when stderr is a terminal, else a line "desc [k/n] label"; nothing when quiet. ``done``

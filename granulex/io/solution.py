@@ -147,6 +147,8 @@ class Solution:
         # the normal stress on each wall: P at its node, or what the model gives (a track's mean)
         wall_P = out.get("wall_pressures", (out["P"][0], out["P"][-1]))
         walls = [_with_physical_units(w, P, scales) for w, P in zip(out["walls"], wall_P)]
+        for row, wall in zip(walls, pb.walls):  # the bumpiness each wall used (None: no bumps)
+            row.setdefault("sin_theta", wall.describe().get("sin_theta"))
         provenance = {"versions": dict(_versions()), "scene": scene.source if scene else "",
                       "walls": [w.describe() for w in pb.walls],
                       "side_walls": [w.describe() for w in pb.side_walls],
