@@ -235,7 +235,7 @@ def development_figure(path, number: str):
 
     what, layout, cases = DEVELOPMENT_FIGURES[number]
     sols, failed = {}, []
-    for label, example, changes in cases:
+    for label, example, changes in steps(cases, f"figure {number}", label=lambda case: case[0] or case[1]):
         table, source = scene_table(example)
         try:
             with warnings.catch_warnings():

@@ -894,6 +894,7 @@ class StreamwiseModel(DiscreteModel):
                                                for (nm, x, p), j in zip(part.distributors, self.distributor_nodes)]}
         return {"residual": float(np.max(np.abs(R))), "x_over_H": self.x / L, "coordinate": "x_over_L",
                 "r_over_sigma": None, "u": ub, "w": w, "nu": nu, "P": np.real(s.P), "walls": walls,
+                "wall_pressures": (float(np.sum(weight * np.real(s.P)[self.i0])),) * 2,  # N = P, track-averaged
                 "budget": self.energy_budget(kept), "nu_bar": float(np.sum(self.volume * nu) / self.length),
                 "nu_bar_target": pb.nu_bar if part.flow_rate is None else None, "extra": extra, "effects": {},
                 "warnings": notes, "summary": summary}
