@@ -58,7 +58,7 @@ from ..physics.dry_effects import side_wall_production
 from ..physics.eos import volume_fraction
 from ..physics.state import State
 from . import averaging as av
-from .regions import fully_developed_regions
+from .regions import fully_developed_nodes, fully_developed_regions
 
 #: the slip, in √T, at which a side wall is taken in its all-sliding limit (5.10): beyond the
 #: sticking and the small-slip branches of the flat wall's (2.88)-(2.89) for µ up to ~10
@@ -464,15 +464,18 @@ class StreamwiseModel(DiscreteModel):
         P_g, Q_g = nodes[..., 2], nodes[..., 3]
         i0, i1, h = self.i0, self.i1, self.h
         nu_f = 0.5 * (c["nu"][..., i0] + c["nu"][..., i1])
-        mu = g.groups.mu_g(self.problem.H)
-        # σβ/(ρ_s U (1 − ν)) with β = 18 µ_g ν (1 − ν)² R_drag/σ²
-        drag = 18.0 * mu * nu_f * (1.0 - nu_f) * g.groups.drag.R_drag(nu_f)
+        drag = self._drag(nu_f)
         scale = self.pressure_scale
         darcy = ((P_g[..., i1] - P_g[..., i0]) - h * drag * (Qn / nu_f - Q_g / (1.0 - nu_f))) / scale
         mass = Q_g - Q_g[..., self.left] + self.volume * g.leak_conductance * (P_g - s * g.void_pressure)
         for j, (_, _, p) in zip(self.distributor_nodes, self.part.distributors):
             mass[..., j] = (P_g[..., j] - s * p) / scale
         return [mass, darcy]
+
+    def _drag(self, nu):
+        """σβ/(ρ_s U (1 − ν)) of the Darcy balance (5.33), with β = 18 µ_g ν (1 − ν)² R_drag/σ²."""
+        groups = self.gas.groups
+        return 18.0 * groups.mu_g(self.problem.H) * nu * (1.0 - nu) * groups.drag.R_drag(nu)
 
     @property
     def pressure_scale(self) -> float:
@@ -799,14 +802,27 @@ class StreamwiseModel(DiscreteModel):
         stretch), how close the solution comes to it (the smallest, over the region's nodes,
         of the largest relative departure of ν, √T and ū: a region develops fully when it is
         within the tolerance), the shape of its profile and its fully developed cross section
-        (the depth-averaged flow of Chapter 3: its means)."""
+        (the depth-averaged flow of Chapter 3: its means). With a gas, the limit's gas velocity
+        from the Darcy balance (5.33) at the region's mean pressure gradient. And what the
+        experiment sees: the means (over the control volumes) of ν, √T, ū (and ū_g) over the
+        region's own fully developed nodes (those of `fully_developed_regions` in it, its ends
+        at junctions and distributors excluded), or None if it has none."""
         glob = np.real(self.split(z)[1])
         F, u_sh, A = self._region_constants(glob)
         Q = glob[self.iQ] if self.iQ is not None else self.part.flow_rate
         f = self.fields(z)
+        f["T"] = f["w"] ** 2
+        fd_nodes = fully_developed_nodes(self.x, f, self.part.track_length, self.part.tolerance,
+                                         self.length if self.periodic else None)
+        forcing = self._forcing(glob, 1.0)
+        region_nodes = [np.unique(np.concatenate([self.i0[self.interval_region == k], self.i1[self.interval_region == k]]))
+                        for k in range(len(self.part.regions))]
         out = []
         for k, region in enumerate(self.part.regions):
-            nodes = np.unique(np.concatenate([self.i0[self.interval_region == k], self.i1[self.interval_region == k]]))
+            nodes = region_nodes[k]
+            others = np.concatenate([region_nodes[j] for j in range(len(region_nodes)) if j != k] or [[]])
+            own = np.setdiff1d(nodes, others.astype(int))
+            seen = own[fd_nodes[own]]
             nu_F, w_F, u_F = (float(np.real(v)) for v in (F["nu"][k], F["w"][k], Q / F["nu"][k]))
             departure = np.max([np.abs(f["nu"][nodes] / nu_F - 1), np.abs(f["w"][nodes] / w_F - 1),
                                 np.abs(f["u"][nodes] / u_F - 1)], axis=0)
@@ -829,7 +845,22 @@ class StreamwiseModel(DiscreteModel):
                 row["froude_number"] = float(np.real(glob[self.ibalance]))
                 row["froude_number_from"] = "Eq. (5.28)"
             else:
-                row["mean_pressure_force"] = float(self._forcing(glob, 1.0)[k][1])
+                # −dP_g/dx = (P_a − P_b)/ℓ = drag (ū_g − ū_s) at the uniform limit (5.33)
+                row["mean_pressure_force"] = force = float(forcing[k][1])
+                row["u_g_FD_over_U"] = u_F + force / float(self._drag(nu_F))
+                row["Q_g_FD"] = (1.0 - nu_F) * row["u_g_FD_over_U"]
+            if len(seen):
+                vol = self.volume[seen]
+
+                def mean(v):
+                    return float(np.sum(vol * v[seen]) / np.sum(vol))
+
+                row["fully_developed"] = {"length_over_L": float(np.sum(vol) / self.part.track_length),
+                                          "nodes": int(len(seen)), "nu_FD": mean(f["nu"]),
+                                          "sqrtT_FD_over_U": mean(f["w"]), "u_FD_over_U": mean(f["u"]),
+                                          **({"u_g_FD_over_U": mean(f["u_g"])} if "u_g" in f else {})}
+            else:
+                row["fully_developed"] = None
             out.append(row)
         return out
 

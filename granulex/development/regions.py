@@ -49,6 +49,16 @@ def _runs(mask, periodic: bool) -> list[tuple[int, int]]:
     return runs
 
 
+def fully_developed_nodes(x, profiles: dict, length: float, tol: float, period: float | None):
+    """The nodes that lie in a fully developed region (a run of ``MIN_NODES`` or more)."""
+    mask = fully_developed_mask(x, {k: profiles[k] for k in ("nu", "u", "T")}, length, tol, period)
+    keep = np.zeros(len(x), dtype=bool)
+    for a, b in _runs(mask, period is not None):
+        if b - a + 1 >= MIN_NODES:
+            keep[np.arange(a, b + 1) % len(x)] = True
+    return keep
+
+
 def fully_developed_regions(x, profiles: dict, length: float, tol: float, period: float | None,
                             region_of_node=None, region_names=()) -> list[dict]:
     """The fully developed regions of a solution: x at the nodes (σ), ``profiles`` with at

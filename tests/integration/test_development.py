@@ -287,6 +287,29 @@ def test_the_same_overall_pressure_gradient_moves_the_particles_alike_at_both_st
     assert gas.model_summary["gas"]["R_tau_exp"] == pytest.approx(0.008, rel=1e-9)
 
 
+def test_each_region_reports_what_the_experiment_measures(gas):
+    """ν̄_FD, √T̄_FD and ū_g per region (the design of experiments of Appendix E): the means over
+    a region's own fully developed nodes are those of the fully developed run that lies in it;
+    the gas velocity of a region's limit follows from Darcy (5.33) at its mean pressure
+    gradient: the injected gas outruns the solids in the co-flow region and lags them in the
+    counter-flow one, and it is close to what the solution reaches there; with no mean gradient
+    (the isokinetic region, P_D3 = P_D1) there is no slip at all."""
+    for name, faster in (("co-flow", True), ("counter-flow", False)):
+        r = region(gas, name)
+        (run,) = [f for f in gas.model_summary["fully_developed_regions"] if f["regions"] == [name]]
+        fd = r["fully_developed"]
+        for key in ("nu_FD", "sqrtT_FD_over_U", "u_FD_over_U", "u_g_FD_over_U"):
+            assert fd[key] == pytest.approx(run[key], rel=1e-3), key
+        assert (r["u_g_FD_over_U"] > r["u_FD_over_U"]) is faster
+        assert r["u_g_FD_over_U"] == pytest.approx(fd["u_g_FD_over_U"], rel=0.03)
+    iso = region(solve("development_fig5_13"), "isokinetic")
+    assert iso["mean_pressure_force"] == 0.0
+    assert iso["u_g_FD_over_U"] == pytest.approx(iso["u_FD_over_U"], rel=1e-12)
+    dry = solve("development_fig5_7")
+    assert "u_g_FD_over_U" not in region(dry, "counter-flow")
+    assert region(dry, "counter-flow")["fully_developed"]["nodes"] >= 3
+
+
 # ------------------------------------------------------------------ Fig. 5.2 and the two simpler theories
 def test_only_the_full_theory_captures_the_temperature_rise_before_the_exit(straight):
     """Fig. 5.2: the compression near the exit heats the flow through the working of the normal
