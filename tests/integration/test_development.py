@@ -252,6 +252,9 @@ def test_the_isokinetic_region_moves_gas_and_solids_together():
     th, ug, us = sol.profiles["theta_over_pi"], sol.profiles["u_g_over_U"], sol.u_over_U
     iso = (th > 1.75 + 0.02) & (th < 2.0 - 0.02)  # inside the region, away from the distributors' nodes
     assert abs(np.mean(ug[iso]) / np.mean(us[iso]) - 1) < 0.02
+    # pointwise too, once ν has adjusted to the region (its first fifth) and before D1
+    middle = (th > 1.8) & (th < 1.97)
+    assert np.max(np.abs(ug[middle] / us[middle] - 1)) < 0.02
     co = (th > 0.1) & (th < 0.9)
     assert np.mean(ug[co]) / np.mean(us[co]) > 1.5
 
