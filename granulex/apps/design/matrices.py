@@ -282,8 +282,8 @@ def viscous_drag_cases(cell: Cell, controls: list[dict]) -> dict:
 def viscous_drag_row(cell: Cell, row: dict, case) -> dict:
     """The columns of the drag tables (E.2) for one control row and its solved case: in each
     of the co-flow and counter-flow regions, the means of ν, √T and ū_g over its fully
-    developed stretch (the longest run of nodes in the region where |dψ/dx| is below the
-    model's tolerance, docs/development.md), and whether the region reaches its fully
+    developed nodes (where |dψ/dx| is below the model's tolerance, its end nodes at the
+    distributors left out; docs/development.md), and whether the region reaches its fully
     developed state. A region without such a stretch has empty columns and the row says so."""
     gas = cell.gas(row["Pg_atm"])
     U_i = cell.wall_speed(row["St"], gas)
@@ -296,21 +296,18 @@ def viscous_drag_row(cell: Cell, row: dict, case) -> dict:
     notes = []
     states = {r["name"]: r for r in summary["regions"]}
     for name, prefix in DRAG_REGIONS:
-        # a stretch may reach across a distributor only where nothing changes there (R_τ → 0)
-        runs = [r for r in summary["fully_developed_regions"] if name in r["regions"]]
         state = states[name]
+        fd = state["fully_developed"]  # the region's fully developed nodes, docs/development.md
         out[f"{prefix}_develops_fully"] = state["develops_fully"]
         out[f"{prefix}_closest_approach"] = state["closest_approach"]
-        if not runs:
+        if fd is None:
             notes.append(f"the {name} region does not develop fully: no stretch of it where ν, ū and T vary by "
                          f"less than the tolerance per L/10")
             continue
-        run = max(runs, key=lambda r: r["length_over_L"])
-        out.update({f"{prefix}_nu_FD": run["nu_FD"], f"{prefix}_sqrtT_FD_cm_s": 100.0 * U * run["sqrtT_FD_over_U"],
-                    f"{prefix}_ug_cm_s": 100.0 * U * run["u_g_FD_over_U"],
-                    f"{prefix}_us_cm_s": 100.0 * U * run["u_FD_over_U"],
-                    f"{prefix}_FD_start_deg": 360.0 * run["start_x_over_L"],
-                    f"{prefix}_FD_length_deg": 360.0 * run["length_over_L"]})
+        out.update({f"{prefix}_nu_FD": fd["nu_FD"], f"{prefix}_sqrtT_FD_cm_s": 100.0 * U * fd["sqrtT_FD_over_U"],
+                    f"{prefix}_ug_cm_s": 100.0 * U * fd["u_g_FD_over_U"],
+                    f"{prefix}_us_cm_s": 100.0 * U * fd["u_FD_over_U"],
+                    f"{prefix}_FD_length_deg": 360.0 * fd["length_over_L"]})
         if not state["develops_fully"]:
             notes.append(f"the {name} region comes within {100 * state['closest_approach']:.2g}% of its fully "
                          "developed cross section at best, outside the tolerance: still developing slowly")
