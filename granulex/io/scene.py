@@ -326,7 +326,7 @@ def scene_table(name_or_path) -> tuple[dict, str]:
     """The plain table (what a TOML scene file holds) of a scene file or a bundled example
     by name, and its source label; :func:`granulex.core.tables.with_changes` builds variants."""
     p = Path(str(name_or_path))
-    if p.suffix == ".toml" or p.exists():
+    if p.suffix == ".toml" or p.is_file():  # a directory named like an example (its output) is not a scene
         return read_toml(p), str(p)
     return tomllib.loads(example_text(str(name_or_path))), f"example:{name_or_path}"
 

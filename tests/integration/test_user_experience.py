@@ -105,6 +105,15 @@ def test_solve_takes_a_name_or_a_path_as_sweep_does(tmp_path):
     assert err.value.field == "scene"
 
 
+def test_an_output_directory_named_like_an_example_does_not_hide_the_example(tmp_path, monkeypatch):
+    """`granulex run NAME --out NAME` leaves a directory NAME: the next command naming the
+    example still finds the example, not the directory."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "symmetric_couette").mkdir()
+    table, source = scene_table("symmetric_couette")
+    assert source == "example:symmetric_couette" and table["walls"]
+
+
 def test_a_missing_wall_is_a_clear_error_and_reprs_are_short():
     annulus = granulex.solve("couette_fig3_5", n=16)
     with pytest.raises(OptionError, match="inner, outer") as err:
