@@ -3,7 +3,8 @@
 Numbers inside granulex are SI floats or dimensionless; pint is used only where a user's
 input is read (scene tables, the unit-checked public functions), through :func:`quantity`,
 :func:`number`, :func:`parse` and :func:`parse_si`. The registry is built on first use
-(it costs about 0.2 s), so importing granulex does not pay for it.
+(about 0.04 s from pint's on-disk cache, 0.25 s without it), so importing granulex does not
+pay for it.
 """
 
 from __future__ import annotations
@@ -41,10 +42,16 @@ _POSITIVE = {
 
 @lru_cache(maxsize=1)
 def registry():
-    """The unit registry (built once, on first use)."""
+    """The unit registry (built once, on first use). pint parses its definition files into an
+    on-disk cache (``cache_folder=":auto:"``, the user's cache directory), which cuts the
+    build from ~0.25 s to ~0.04 s after the first run; where that directory cannot be used,
+    the registry is built without it."""
     import pint
 
-    return pint.UnitRegistry()
+    try:
+        return pint.UnitRegistry(cache_folder=":auto:")
+    except Exception:  # an unwritable or corrupt cache must never stop a scene from loading
+        return pint.UnitRegistry()
 
 
 def __getattr__(name):  # ``units.ureg`` and ``units.Quantity`` without building the registry at import

@@ -35,7 +35,6 @@ import math
 
 import numpy as np
 from attrs import define
-from scipy.optimize import brentq
 
 from ..core import units
 from ..core.errors import SceneError
@@ -102,6 +101,8 @@ def fluctuation_velocity(nu, St, *, density_ratio=None, Re=None, e_eff=1.0, eps_
     x0 = (-b + math.sqrt(b * b + 4.0 * diss * eta)) / (2.0 * diss) if diss > 0 else eta / b
     if balance(x0) >= 0.0:
         return x0
+    from scipy.optimize import brentq  # scipy.optimize costs ~0.2 s to import: only when a root is wanted
+
     return brentq(balance, 0.0, x0, xtol=1e-15, rtol=1e-14)
 
 
