@@ -46,8 +46,13 @@ class CarnahanStarlingTorquato(RadialDistribution):
     nu_max: ClassVar[float] = 0.64
 
     def g0(self, nu):
-        frozen = carnahan_starling(self.nu_f) * (self.nu_c - self.nu_f) / (self.nu_c - nu)
-        return cwhere(np.real(nu) < self.nu_f, carnahan_starling(nu), frozen)
+        return cwhere(np.real(nu) < self.nu_f, carnahan_starling(nu), self._frozen(nu))
+
+    def _frozen(self, nu):
+        return carnahan_starling(self.nu_f) * (self.nu_c - self.nu_f) / (self.nu_c - nu)
+
+    def g0_symbolic(self, nu, sp):
+        return sp.Piecewise((carnahan_starling(nu), nu < self.nu_f), (self._frozen(nu), True))
 
 
 class LunSavage(RadialDistribution):

@@ -70,3 +70,8 @@ class JenkinsRichman(TransportCoefficients):
     def seed_volume_fraction(self, p_over_T, nu_max):
         """Appendix C rational fit (C.8), clipped inside (0, ν_max)."""
         return np.clip(rational_fit_nu(p_over_T, min(nu_max, FIT_NU_C)), 1e-14, 0.999 * nu_max)
+
+    def seed_symbolic(self, p_over_T, nu_max):
+        """(C.8), as above (the compiled kernels clip it the same way)."""
+        p, nu_c = p_over_T, min(nu_max, FIT_NU_C)
+        return p * (nu_c * p**2 + FIT_A * p + FIT_B) / (p**3 + FIT_C * p**2 + FIT_D * p + FIT_B)

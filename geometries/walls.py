@@ -16,7 +16,7 @@ from attrs import define, field
 from granulex.core import units
 from granulex.core.errors import SceneError
 from granulex.core.numerics import cmin, csign
-from granulex.physics.boundaries import Wall
+from granulex.physics.boundaries import Wall, compiled_form_of
 from granulex.physics.phases import SolidPhase
 
 from ._generated import bumpy_kernels, sphere_kernels
@@ -98,6 +98,9 @@ class BumpyFrictionlessWall(Wall):
         e = self.restitution
         return (bumpy_kernels.energy_flux_dv(v, w, self.sin_theta, e),
                 bumpy_kernels.energy_flux_dw(v, w, self.sin_theta, e))
+
+    def compiled_form(self):
+        return "bumpy_cylinders", (self.sin_theta, self.restitution)
 
     def max_stress_ratio(self) -> tuple[float, float]:
         """Eq. (2.22): (S/N)_max = √(3/(2π))(θ csc θ − cos θ)/sin θ, at v/√T = √3/sin θ."""
@@ -185,6 +188,11 @@ class FlatFrictionalWall(Wall):
         inelastic = -(1.0 - self.restitution**2) * SQRT_2_PI
         return (self.friction_flux(v, w) + inelastic) / self.normal_stress_factor(v, w)
 
+    def compiled_form(self):
+        if self.friction == 0.0:
+            return "flat_frictionless", (self.restitution,)
+        return "flat", (self.restitution, self.friction, self.mu_bar0)
+
     def describe(self):
         return {"type": self.name, "reference": self.reference, "restitution": self.restitution,
                 "friction": self.friction, "tangential_restitution": self.tangential_restitution}
@@ -251,6 +259,18 @@ class SuperposedWall(Wall):
         if self.frictional:
             q = q + self.friction_part.friction_flux(v, w)
         return q / self.bumps.normal_stress_factor(v, w)
+
+    def compiled_form(self):
+        bumps = compiled_form_of(self.bumps)
+        if bumps is None or bumps[0] != "bumpy_cylinders":
+            return None
+        if not self.frictional:
+            return bumps
+        friction = compiled_form_of(self.friction_part)
+        if friction is None or friction[0] != "flat":
+            return None
+        e_flat, mu, mu_bar0 = friction[1]
+        return f"bumpy_cylinders_friction_{self.rule}", (*bumps[1], e_flat, mu, mu_bar0)
 
     def describe(self):
         out = self.bumps.describe()
@@ -330,6 +350,9 @@ class RandomSphereWall(Wall):
         e = self.restitution
         return (sphere_kernels.energy_flux_dv(v, w, self.sin_theta, e),
                 sphere_kernels.energy_flux_dw(v, w, self.sin_theta, e))
+
+    def compiled_form(self):
+        return "bumpy_spheres", (self.sin_theta, self.restitution)
 
     def describe(self):
         return {"type": self.name, "geometry": "spheres", "reference": self.reference,

@@ -9,7 +9,9 @@ r-weighted constraints (3.32)-(3.34)) and the imposed planes of Fig. 3.11
 (granulex.models.planes) are part of the layout, so every 1-D model has them.
 
 The Jacobian is exact to round-off: complex-step differentiation with 3 × (number of
-fields) colours, evaluated together along a batch axis, in LAPACK band storage.
+fields) colours, evaluated together along a batch axis, in LAPACK band storage (a model with
+compiled kernels, granulex.models.compiled, computes it analytically instead), and solved by
+banded LU.
 """
 
 from __future__ import annotations
@@ -18,10 +20,9 @@ from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
-from scipy.linalg import solve_banded
-
 from ..core.numerics import COMPLEX_STEP
 from .base import DiscreteModel
+from .compiled import band_solver
 from .planes import ImposedPlanes, check_planes
 
 
@@ -132,7 +133,7 @@ class FV1DModel(DiscreteModel):
         ab = self.jacobian(z)
         if shift is not None:
             ab[self.band] += shift
-        return lambda rhs: solve_banded((self.band, self.band), ab, rhs)
+        return band_solver(ab, self.band)
 
     def mass(self, z):
         """Diagonal of ∂(scaled residual)/∂(dz/dt) of the transient balances: ρ du/dt in the

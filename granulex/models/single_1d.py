@@ -19,6 +19,7 @@ from ..core.errors import ClosureValidityWarning
 from ..physics.eos import volume_fraction
 from ..physics.state import FlowState1D
 from .base import collect_extra_sources
+from .compiled import compiled_kernel
 from .fv1d import FV1DModel
 from .fv_ops import nodal_shear_production
 from .planes import wall_ratios
@@ -38,17 +39,35 @@ class SingleSpecies1D(FV1DModel):
     The residual of the discrete balances of one species for a problem on ``n`` intervals."""
 
     name = "fully_developed_1d"
-    method = "newton, banded LU, complex-step Jacobian"
     base_fields = ("u", "lnT", "lnP", "I")
     log_fields = ("lnT", "lnP")
+
+    def __init__(self, problem, n: int):
+        super().__init__(problem, n)
+        # the compiled residual and exact Jacobian (granulex.models.compiled), or why not
+        self.kernel, self.kernel_fallback = compiled_kernel(self)
+
+    @property
+    def method(self) -> str:
+        if self.kernel is not None:
+            return "newton, banded LU, compiled kernels (generated C, exact Jacobian)"
+        return f"newton, banded LU, complex-step Jacobian (Python residual: {self.kernel_fallback})"
+
+    def jacobian(self, z):
+        if self.kernel is not None:
+            return self.kernel.jacobian(z)[0]
+        return super().jacobian(z)
 
     def state(self, z):
         pb = self.problem
         u, lnT, lnP, I, *extra = self.unpack(z)
-        T = np.exp(lnT)
-        w = np.exp(0.5 * lnT)
-        P = np.exp(lnP)
-        nu = volume_fraction(pb, P / T)
+        if self.kernel is not None and z.ndim == 1 and not np.iscomplexobj(z):
+            T, w, P, nu = self.kernel.nodes(z)  # the same inversion, in C
+        else:
+            T = np.exp(lnT)
+            w = np.exp(0.5 * lnT)
+            P = np.exp(lnP)
+            nu = volume_fraction(pb, P / T)
         G = pb.radial_distribution.G(nu)
         eta = pb.transport.viscosity(nu, G) * w
         kappa = pb.transport.conductivity(nu, G) * w
@@ -76,6 +95,8 @@ class SingleSpecies1D(FV1DModel):
         return s
 
     def residual(self, z, parts: bool = False):
+        if self.kernel is not None and not parts and z.ndim == 1 and not np.iscomplexobj(z):
+            return self.kernel.residual(z)
         pb, h, r = self.problem, self.h, self.r
         s = self.state(z)
         extra_sources = collect_extra_sources(self, s)
@@ -102,6 +123,9 @@ class SingleSpecies1D(FV1DModel):
     # ------------------------------------------------------------------ outputs
     def fields(self, z) -> dict:
         """u/U, √T/U, ν and the fields effects add (e.g. u_g/U) at the nodes (for error estimates)."""
+        if self.kernel is not None:
+            _, w, _, nu = self.kernel.nodes(z)
+            return {"u": z[0::self.nf].copy(), "w": w, "nu": nu}
         s = self.state(z)
         out = {"u": np.real(s.u), "w": np.real(s.w), "nu": np.real(s.nu)}
         out.update({f: np.real(s.fields[f]) for f in self.extra_fields})

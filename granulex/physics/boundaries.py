@@ -70,6 +70,28 @@ class Wall(Boundary):
     @abc.abstractmethod
     def energy_flux(self, v, w): ...
 
+    def compiled_form(self):
+        """``(kind, parameters)`` of this wall's S/N and Q/(N√T) in the generated, compiled
+        kernels of the 1-D models (the kinds are listed by granulex.symbolic.fused), or None:
+        a model then evaluates the wall through its methods, with complex-step derivatives.
+        Read it with :func:`compiled_form_of`, which refuses the form to a subclass that
+        overrides the fluxes without declaring its own."""
+        return None
+
+
+def compiled_form_of(wall):
+    """``wall.compiled_form()``, or None when the class that declares that form is not the one
+    that defines the wall's ``stress_ratio``, ``energy_flux`` and ``normal_stress_factor`` (a
+    user subclass changed the physics: its fluxes are evaluated as written)."""
+    cls = type(wall)
+    owner = next((k for k in cls.__mro__ if "compiled_form" in k.__dict__), None)
+    if owner is None or owner is Wall:
+        return None
+    for method in ("stress_ratio", "energy_flux", "normal_stress_factor"):
+        if getattr(cls, method, None) is not getattr(owner, method, None):
+            return None
+    return wall.compiled_form()
+
 
 class ImposedPlane(Boundary):
     """A plane of imposed state (thesis §3.2.3, Fig. 3.11): the mean velocity u is its

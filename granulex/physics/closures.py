@@ -68,6 +68,13 @@ class RadialDistribution(Closure):
         """G ≡ ν g₀(ν) (thesis §3.1.1, after Eq. 3.10)."""
         return nu * self.g0(nu)
 
+    def g0_symbolic(self, nu, sp):
+        """g₀ as a sympy expression of the symbol ``nu`` (``sp`` is the sympy module, handed in
+        by the generator of the compiled kernels, granulex.symbolic.fused, so that closures
+        never import it). The default evaluates :meth:`g0`, right for a closure written in
+        plain arithmetic; a closure with branches returns a ``sp.Piecewise``."""
+        return self.g0(nu)
+
 
 class TransportCoefficients(Closure):
     """Dimensionless constitutive relations of a kinetic theory.
@@ -95,6 +102,12 @@ class TransportCoefficients(Closure):
     def seed_volume_fraction(self, p_over_T, nu_max):
         """A first guess of ν for a given P/(ρ_s T), refined by Newton in the model."""
         return np.clip(p_over_T, 0.0, 0.5 * nu_max)
+
+    def seed_symbolic(self, p_over_T, nu_max):
+        """The unclipped seed of :meth:`seed_volume_fraction` as an expression of the symbol
+        ``p_over_T`` (for the compiled kernels, which clip it as the closure does), or None
+        for the default seed P/(ρ_s T) clipped to [0, ν_max/2]."""
+        return None
 
 
 class EffectiveRestitution(Closure):

@@ -1,0 +1,152 @@
+"""The compiled kernels of the single-species 1-D model, and the banded solver of every 1-D
+model.
+
+``granulex.models._fv1d_native`` is a C extension built when granulex is installed
+(setup.py; optional: without a compiler granulex installs all the same). It evaluates the
+residual of :class:`~granulex.models.single_1d.SingleSpecies1D` and its exact banded Jacobian
+in one pass, calling the node-local kernels that granulex.symbolic.fused generated from the
+closures', walls' and effects' sympy forms (``_generated/fv1d_kernels.h``, indexed by
+``_generated/fv1d_tables.py``), and solves band systems by LU with partial pivoting.
+
+A model uses it when everything its problem evaluates has a compiled form: the closures
+(by class), both bounding walls and the side walls (:func:`~granulex.physics.boundaries.
+compiled_form_of`), every evaluated effect (by class, with the transport closure), no field
+added by an effect and no imposed plane. Otherwise — a user's closure, wall or effect, the
+gas pack's fields — it evaluates its Python residual with complex-step Jacobians, exactly as
+before, and says why in :func:`compiled_kernel`'s reason (shown in a solution's provenance).
+Setting the environment variable ``GRANULEX_KERNELS=python`` makes every model do so.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from ..physics.boundaries import compiled_form_of
+from ._generated import fv1d_tables as tables
+
+try:
+    from . import _fv1d_native as native
+except ImportError as err:  # not built (no compiler at install time, or a source checkout)
+    native, NATIVE_MISSING = None, f"the compiled extension granulex.models._fv1d_native is not built ({err})"
+else:
+    NATIVE_MISSING = ""
+
+ENVIRONMENT = "GRANULEX_KERNELS"  # "python": always the Python residual and complex-step Jacobian
+N_WALL_PARAMETERS = 6
+
+
+def qualified_name(obj) -> str:
+    cls = obj if isinstance(obj, type) else type(obj)
+    return f"{cls.__module__}.{cls.__qualname__}"
+
+
+def python_kernels_requested() -> bool:
+    return os.environ.get(ENVIRONMENT, "").strip().lower() == "python"
+
+
+def _wall(wall, where: str):
+    form = compiled_form_of(wall)
+    if form is None or form[0] not in tables.WALLS:
+        return None, f"the {where} ({qualified_name(wall)}) has no compiled form"
+    index, count = tables.WALLS[form[0]]
+    params = [float(x) for x in form[1]]
+    if len(params) != count:
+        return None, f"the {where}'s compiled form {form[0]!r} has {len(params)} parameters, not {count}"
+    return (index, params + [0.0] * (N_WALL_PARAMETERS - count)), ""
+
+
+class CompiledKernel:
+    """The residual and exact banded Jacobian of one single-species model on one grid, in C."""
+
+    def __init__(self, plan, n_unknowns: int, band: int):
+        self._plan = plan
+        self._shape = (2 * band + 1, n_unknowns)
+
+    def residual(self, z):
+        R = np.empty(z.size)
+        native.evaluate(self._plan, np.ascontiguousarray(z, dtype=float), R, None)
+        return R
+
+    def nodes(self, z):
+        """T, √T, P and ν at the nodes (the equation of state inverted in C)."""
+        out = np.empty((4, z.size // 4))
+        native.nodes(self._plan, np.ascontiguousarray(z, dtype=float), out)
+        return out
+
+    def jacobian(self, z):
+        """(band storage of the Jacobian for scipy.linalg.solve_banded / :func:`band_solver`, R)."""
+        R = np.empty(z.size)
+        ab = np.empty(self._shape)
+        native.evaluate(self._plan, np.ascontiguousarray(z, dtype=float), R, ab)
+        return ab, R
+
+
+def compiled_kernel(model) -> tuple[CompiledKernel | None, str]:
+    """(the compiled kernel of a single-species 1-D ``model``, "") or (None, why not)."""
+    if native is None:
+        return None, NATIVE_MISSING
+    if python_kernels_requested():
+        return None, f"{ENVIRONMENT}=python"
+    pb = model.problem
+    if model.extra_fields:
+        return None, f"the fields {', '.join(model.extra_fields)} added by effects have no compiled form"
+    if model.planes:
+        return None, "imposed planes have no compiled form"
+    closure = tables.CLOSURES.get((qualified_name(pb.radial_distribution), qualified_name(pb.transport)))
+    if closure is None:
+        return None, (f"the closures {qualified_name(pb.radial_distribution)} with {qualified_name(pb.transport)} "
+                      "have no compiled form")
+    effects, reads = [], set()
+    for eff in model.effects:
+        entry = tables.EFFECTS.get((qualified_name(eff), qualified_name(pb.transport)))
+        if entry is None:
+            return None, f"the effect {eff.name!r} ({qualified_name(eff)}) has no compiled form"
+        effects.append(entry[0])
+        reads |= set(entry[1])
+    walls = []
+    for wall, name in zip(pb.walls, pb.wall_names):
+        form, why = _wall(wall, f"wall {name!r}")
+        if form is None:
+            return None, why
+        walls.append(form)
+    sides = []
+    if reads & {"S0", "Q0", "S1", "Q1"}:
+        if len(pb.side_walls) > 2:
+            return None, "more than two side walls"
+        for k, wall in enumerate(pb.side_walls):
+            form, why = _wall(wall, f"side wall {k}")
+            if form is None:
+                return None, why
+            sides.append(form)
+    side_kinds = [s[0] for s in sides] + [0] * (2 - len(sides))
+    side_params = [s[1] for s in sides] + [[0.0] * N_WALL_PARAMETERS] * (2 - len(sides))
+    ints = np.array([model.n, closure, walls[0][0], walls[1][0], len(sides), *side_kinds, len(effects), *effects],
+                    dtype=np.intc)
+    params = {"e_eff": pb.e_eff, "Fr": pb.Fr, "W": pb.W if pb.W is not None else np.inf}
+    doubles = np.array([model.h, pb.nu_bar, 1.0 / (pb.R_bar * pb.H), *pb.wall_speeds,
+                        *(float(params[k]) for k in tables.PARAMETERS),
+                        *walls[0][1], *walls[1][1], *side_params[0], *side_params[1]], dtype=float)
+    plan = native.plan(ints, doubles, np.ascontiguousarray(model.r, dtype=float),
+                       np.ascontiguousarray(model.rf, dtype=float), np.ascontiguousarray(model.volume, dtype=float))
+    return CompiledKernel(plan, (model.n + 1) * model.nf, model.band), ""
+
+
+def band_solver(ab, band: int):
+    """A solver of A x = rhs for A in the band storage of scipy.linalg.solve_banded (``band``
+    sub- and super-diagonals): the compiled LU when it is built, else scipy's (LAPACK gbsv).
+    A singular matrix raises numpy.linalg.LinAlgError."""
+    if native is not None:
+        ab = np.ascontiguousarray(ab, dtype=float)
+
+        def solve(rhs):
+            x = np.array(rhs, dtype=float, copy=True)
+            if native.band_solve(ab, band, x):
+                raise np.linalg.LinAlgError("singular matrix")
+            return x
+
+        return solve
+    from scipy.linalg import solve_banded  # ~0.3 s to import: only without the extension
+
+    return lambda rhs: solve_banded((band, band), ab, rhs)
