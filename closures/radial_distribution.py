@@ -44,6 +44,7 @@ class CarnahanStarlingTorquato(RadialDistribution):
     nu_f: ClassVar[float] = 0.49
     nu_c: ClassVar[float] = 0.64
     nu_max: ClassVar[float] = 0.64
+    kinks: ClassVar[tuple[float, ...]] = (0.49,)  # ν_f: (3.11) and (3.12) meet with different slopes
 
     def g0(self, nu):
         return cwhere(np.real(nu) < self.nu_f, carnahan_starling(nu), self._frozen(nu))

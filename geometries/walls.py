@@ -172,6 +172,15 @@ class FlatFrictionalWall(Wall):
         sticking = np.sqrt(1.5) * (self.friction / self.mu_bar0) * xi
         return csign(v) * cmin(csign(v) * sticking, self.friction + 0.0 * v)
 
+    def switches(self, v, w):
+        if self.friction == 0.0:
+            return {}
+        sticking = np.sqrt(1.5) * (self.friction / self.mu_bar0) * v / (np.sqrt(2.0) * w)
+        x = v**2 / (3.0 * w**2)
+        return {"sticking to sliding contacts (2.88)": csign(v) * sticking - self.friction,
+                "the friction flux saturates (2.89)": (np.pi / 2.0) ** 1.5 * self.friction * (x - 1.0)
+                - SQRT_2_PI * 7.0 / 3.0 * self.friction**2}
+
     def friction_coefficient_flux(self, v, w):
         """φ_F of Eq. (2.89): the friction flux Q_F in units of N√T of the flat contact."""
         mu = self.friction
@@ -259,6 +268,9 @@ class SuperposedWall(Wall):
         if self.frictional:
             q = q + self.friction_part.friction_flux(v, w)
         return q / self.bumps.normal_stress_factor(v, w)
+
+    def switches(self, v, w):
+        return self.friction_part.switches(v, w) if self.frictional else {}
 
     def compiled_form(self):
         bumps = compiled_form_of(self.bumps)

@@ -21,7 +21,8 @@ def positive_tolerance(field: str, value) -> float:
 
 
 def solve(scene_or_problem, n: int | None = None, rtol: float | None = None, tol: float | None = None,
-          model: str | None = None, grid: tuple | None = None, continuation: str | None = None):
+          model: str | None = None, grid: tuple | None = None, continuation: str | None = None,
+          extrapolate: bool | None = None):
     """Solve a scene — a :class:`~granulex.io.scene.Scene`, a bundled example's name or a path to
     a TOML scene — or a dimensionless :class:`~granulex.physics.problem.FlowProblem`; returns a
     :class:`~granulex.io.solution.Solution`.
@@ -35,7 +36,11 @@ def solve(scene_or_problem, n: int | None = None, rtol: float | None = None, tol
     strategy, e.g. "stokes" for the branch of a gas scene connected to St → ∞; it is applied
     on the coarse grid, whose solution starts the finer ones. A requested ``rtol`` that the
     finest grid (16384 intervals) cannot meet is reported in the solution's warnings and
-    ``tolerance_met`` (the command line exits with code 4).
+    ``tolerance_met`` (the command line exits with code 4). ``extrapolate`` (default: the
+    scene's ``solver.extrapolate``, False) returns the Richardson extrapolation of the
+    solutions on n and n/2 — fourth order where the solution is smooth — with its error
+    estimated from a third grid, n/4 (``rtol`` then applies to that estimate); walls,
+    profiles and fields are extrapolated, the energy budget is that of the finest grid.
     """
     t0 = time.perf_counter()
     if isinstance(scene_or_problem, (str, os.PathLike)):
@@ -54,8 +59,12 @@ def solve(scene_or_problem, n: int | None = None, rtol: float | None = None, tol
     tol = positive_tolerance("tol", tol) if tol is not None else (options.tolerance if options else 1e-10)
     max_iter = options.max_iterations if options else 60
     continuation = continuation or (options.continuation if options else "auto")
+    if extrapolate is None:
+        extrapolate = options.extrapolate if options else False
+    elif not isinstance(extrapolate, bool):
+        raise OptionError("extrapolate", extrapolate, "True or False")
     require_energy_sink(problem)
     cls = model_class(model or (options.model if options else DEFAULT_MODEL))
     grid = tuple(grid) if grid is not None else cls.default_grid(n, problem)
-    model_, z, hist, path, err, iterations = solve_refined(problem, cls, grid, tol, max_iter, rtol, continuation)
-    return Solution.build(scene, model_, z, hist, path, err, time.perf_counter() - t0, iterations, rtol)
+    refined = solve_refined(problem, cls, grid, tol, max_iter, rtol, continuation, extrapolate)
+    return Solution.build(scene, refined, time.perf_counter() - t0, rtol)

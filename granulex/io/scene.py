@@ -25,7 +25,7 @@ from .examples import example_text
 
 BASE_TABLES = ("title", "description", "particles", "geometry", "walls", "flow", "closures", "effects", "solver")
 FLOW_KEYS = ("mean_volume_fraction", "knudsen_number", "body_force", "froude_number", "reference_velocity")
-SOLVER_KEYS = ("points", "tolerance", "max_iterations", "rtol", "model", "continuation")
+SOLVER_KEYS = ("points", "tolerance", "max_iterations", "rtol", "model", "continuation", "extrapolate")
 DEFAULT_MODEL = "fully_developed_1d"
 
 
@@ -59,6 +59,7 @@ class SolverOptions:
     rtol: float | None = None
     model: str = DEFAULT_MODEL
     continuation: str = "auto"  # a registered strategy (granulex.continuations), e.g. the gas pack's "stokes"
+    extrapolate: bool = False  # Richardson-extrapolated output (fourth order where smooth), granulex.solvers.richardson
 
 
 @define(frozen=True)
@@ -298,6 +299,10 @@ def _solver_from_table(t: dict, active) -> SolverOptions:
             tables = " and ".join(f"[{t}]" for t in physics_pack(needed).tables)
             raise SceneError("solver.model", model, f"a scene with {tables} tables for the model '{model}'")
     kw["model"] = model
+    if "extrapolate" in t:
+        if not isinstance(t["extrapolate"], bool):
+            raise SceneError("solver.extrapolate", t["extrapolate"], "true or false")
+        kw["extrapolate"] = t["extrapolate"]
     if "continuation" in t:
         registry.resolve("granulex.continuations", t["continuation"], field="solver.continuation")
         kw["continuation"] = t["continuation"]

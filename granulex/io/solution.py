@@ -12,6 +12,7 @@ from __future__ import annotations
 import csv
 import json
 import platform
+import warnings as warnings_module
 from functools import lru_cache
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -21,6 +22,7 @@ from attrs import define, field
 
 from ..core.errors import OptionError
 from ..models.base import profile_name
+from ..solvers.richardson import extrapolate_array, nested
 from .plotting import plot_solution
 
 # dimensionless column -> (physical column, the scale it is multiplied by, unit)
@@ -69,6 +71,32 @@ def _versions() -> dict:
     return out
 
 
+def extrapolated_summary(fine: dict, coarse: dict) -> dict:
+    """A model's summary of the fine grid with its profiles, fields and wall quantities
+    Richardson-extrapolated with those of the grid twice as coarse
+    (granulex.solvers.richardson.extrapolate_array; coordinates agree at the common nodes, so
+    they are unchanged); the residual, energy budget, mean loading and effect scalars stay
+    those of the fine grid."""
+
+    def ext(f, c):
+        if isinstance(f, np.ndarray) and nested(f, c) and np.issubdtype(f.dtype, np.number):
+            return extrapolate_array(np.real(f), np.real(c))
+        return f
+
+    out = dict(fine)
+    for key in ("u", "w", "nu", "P"):
+        out[key] = ext(fine[key], coarse[key])
+    out["extra"] = {k: ext(v, coarse["extra"].get(k)) for k, v in fine["extra"].items()}
+    out["effects"] = {name: {k: ext(v, coarse.get("effects", {}).get(name, {}).get(k)) for k, v in rep.items()}
+                      for name, rep in fine.get("effects", {}).items()}
+    walls = []
+    for wf, wc in zip(fine["walls"], coarse["walls"]):
+        walls.append({k: (4.0 * v - wc[k]) / 3.0 if isinstance(v, float) and isinstance(wc.get(k), float) else v
+                      for k, v in wf.items()})
+    out["walls"] = walls
+    return out
+
+
 @define(frozen=True, repr=False)
 class Solution:
     """A converged, fully developed profile (dimensionless: lengths in σ, velocities in U,
@@ -106,11 +134,20 @@ class Solution:
     effect_reports: dict = field(factory=dict)  # what each effect reports (wall stresses, ...)
     rtol: float | None = None  # the requested discretisation error, if any
     tolerance_met: bool = True
+    extrapolated: bool = False  # Richardson-extrapolated profiles (solver.extrapolate)
+    error_estimate_method: str = ""
 
     @classmethod
-    def build(cls, scene, model, z, history, path, error, wall_time, iterations, rtol=None):
+    def build(cls, scene, refined, wall_time, rtol=None):
+        """The solution of a :class:`granulex.solvers.driver.Refined` solve."""
+        model, z, history, path = refined.model, refined.z, refined.history, refined.path
+        error, iterations = refined.error, refined.iterations
         pb = model.problem
         out = model.summarise(z)
+        if refined.extrapolated:
+            with warnings_module.catch_warnings():  # the coarse grid's validity notes are the fine one's
+                warnings_module.simplefilter("ignore")
+                out = extrapolated_summary(out, refined.coarse[0].summarise(refined.coarse[1]))
         nu_all = np.asarray(out["extra"].get("nu_2d", out["nu"])).ravel()
         warnings = []
         j = int(np.argmax(nu_all))
@@ -145,7 +182,8 @@ class Solution:
                       "walls": [w.describe() for w in pb.walls],
                       "side_walls": [w.describe() for w in pb.side_walls],
                       "e_eff": pb.e_eff, "model": model.name, "grid_intervals": list(model.grid),
-                      "method": model.method}
+                      "method": model.method, "error_estimate": refined.estimate,
+                      "kinks": list(refined.kinks)}
         return cls(
             title=scene.title if scene else "",
             y_over_H=out["x_over_H"], r_over_sigma=out["r_over_sigma"],
@@ -155,7 +193,8 @@ class Solution:
             error_estimate=error, wall_time_s=wall_time, n=model.grid[0], H_over_sigma=pb.H,
             scales=scales, closures=closures, continuation_path=list(path), warnings=warnings,
             provenance=provenance, fields_2d=extra if two_d else {}, profiles=profiles,
-            effect_reports=_jsonable(out.get("effects", {})), rtol=rtol, tolerance_met=tolerance_met)
+            effect_reports=_jsonable(out.get("effects", {})), rtol=rtol, tolerance_met=tolerance_met,
+            extrapolated=refined.extrapolated, error_estimate_method=refined.estimate)
 
     def __repr__(self):
         return (f"Solution({self.title or 'untitled'!r}: {self.provenance.get('model', '')} on {self.n} intervals, "
@@ -212,6 +251,8 @@ class Solution:
             "iterations": self.iterations,
             "error_estimate": self.error,
             "error_estimate_by_field": self.error_estimate,
+            "error_estimate_method": self.error_estimate_method,
+            "extrapolated": self.extrapolated,
             "rtol": self.rtol,
             "tolerance_met": self.tolerance_met,
             "grid_intervals": self.n,

@@ -162,6 +162,22 @@ class DiscreteModel(abc.ABC):
     def summarise(self, z) -> dict:
         """Profiles, wall quantities, budget and mean loading of a converged state."""
 
+    def budget_terms(self, z) -> dict:
+        """The signed terms of the fluctuation-energy budget of the state z (they sum to zero
+        at a steady state): what the solver checks before it returns a state."""
+        return self.residual(z, parts=True)[2]
+
+    def kinks(self, z) -> list[str]:
+        """Where a converged state crosses a kink of its closures — a switch between two
+        branches, continuous but with a jump in slope, such as g₀ changing form at ν_f — in
+        words. Between nodes a kink leaves the discretisation error erratic in h, so the
+        error of an extrapolated solution is estimated conservatively there
+        (granulex.solvers.richardson)."""
+        rd = self.problem.closures.get("radial_distribution")
+        nu = self.fields(z)["nu"]
+        return [f"g₀ '{rd.name}' changes form at ν = {value:g}, {self.locate(j)}"
+                for value in getattr(rd, "kinks", ()) for j in sign_changes(nu - value)[:1]]
+
 
 def collect_extra_sources(model, s) -> dict:
     """The sources the model's evaluated effects put into the equations of the fields effects
@@ -180,3 +196,13 @@ def collect_extra_sources(model, s) -> dict:
 def profile_name(key: str) -> str:
     """The reported name of a field: velocities are in U (u_g → u_g_over_U)."""
     return f"{key}_over_U" if key.startswith("u_") and not key.endswith("_over_U") else key
+
+
+def sign_changes(a) -> list[int]:
+    """Flat indices of the nodes after which ``a`` changes sign along some axis."""
+    a = np.sign(np.real(np.asarray(a)))
+    found = set()
+    for axis in range(a.ndim):
+        idx = np.argwhere(np.diff(a, axis=axis) != 0)
+        found |= {int(np.ravel_multi_index(tuple(i), a.shape)) for i in idx}
+    return sorted(found)

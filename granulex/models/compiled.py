@@ -20,6 +20,7 @@ Setting the environment variable ``GRANULEX_KERNELS=python`` makes every model d
 from __future__ import annotations
 
 import os
+import weakref
 
 import numpy as np
 
@@ -60,14 +61,22 @@ def _wall(wall, where: str):
 class CompiledKernel:
     """The residual and exact banded Jacobian of one single-species model on one grid, in C."""
 
-    def __init__(self, plan, n_unknowns: int, band: int):
+    def __init__(self, plan, n_unknowns: int, band: int, n_effects: int):
         self._plan = plan
         self._shape = (2 * band + 1, n_unknowns)
+        self._n_effects = n_effects
 
     def residual(self, z):
         R = np.empty(z.size)
         native.evaluate(self._plan, np.ascontiguousarray(z, dtype=float), R, None)
         return R
+
+    def budget(self, z) -> np.ndarray:
+        """r Q through the walls at x = 0 and x = H, then the r-weighted volume integral of
+        each evaluated effect's energy sources, in the model's effect order."""
+        out = np.empty(2 + self._n_effects)
+        native.budget(self._plan, np.ascontiguousarray(z, dtype=float), out)
+        return out
 
     def nodes(self, z):
         """T, √T, P and ν at the nodes (the equation of state inverted in C)."""
@@ -83,6 +92,9 @@ class CompiledKernel:
         return ab, R
 
 
+_SPECS: dict = {}  # id(problem) -> (weak reference to it, its kernel parameters or why it has none)
+
+
 def compiled_kernel(model) -> tuple[CompiledKernel | None, str]:
     """(the compiled kernel of a single-species 1-D ``model``, "") or (None, why not)."""
     if native is None:
@@ -90,47 +102,63 @@ def compiled_kernel(model) -> tuple[CompiledKernel | None, str]:
     if python_kernels_requested():
         return None, f"{ENVIRONMENT}=python"
     pb = model.problem
+    cached = _SPECS.get(id(pb))
+    if cached is None or cached[0]() is not pb:
+        cached = (weakref.ref(pb, lambda _, key=id(pb): _SPECS.pop(key, None)), kernel_parameters(model))
+        _SPECS[id(pb)] = cached
+    spec = cached[1]
+    if isinstance(spec, str):
+        return None, spec
+    ints, doubles, n_effects = spec
+    ints = np.concatenate([[model.n], ints]).astype(np.intc)
+    doubles = np.concatenate([[model.h], doubles])
+    plan = native.plan(ints, doubles, np.ascontiguousarray(model.r, dtype=float),
+                       np.ascontiguousarray(model.rf, dtype=float), np.ascontiguousarray(model.volume, dtype=float))
+    return CompiledKernel(plan, (model.n + 1) * model.nf, model.band, n_effects), ""
+
+
+def kernel_parameters(model):
+    """The grid-independent parameters of the compiled kernel of ``model``'s problem (integers,
+    doubles, number of effects), or why it has none (a str)."""
+    pb = model.problem
     if model.extra_fields:
-        return None, f"the fields {', '.join(model.extra_fields)} added by effects have no compiled form"
+        return f"the fields {', '.join(model.extra_fields)} added by effects have no compiled form"
     if model.planes:
-        return None, "imposed planes have no compiled form"
+        return "imposed planes have no compiled form"
     closure = tables.CLOSURES.get((qualified_name(pb.radial_distribution), qualified_name(pb.transport)))
     if closure is None:
-        return None, (f"the closures {qualified_name(pb.radial_distribution)} with {qualified_name(pb.transport)} "
-                      "have no compiled form")
+        return (f"the closures {qualified_name(pb.radial_distribution)} with {qualified_name(pb.transport)} "
+                "have no compiled form")
     effects, reads = [], set()
     for eff in model.effects:
         entry = tables.EFFECTS.get((qualified_name(eff), qualified_name(pb.transport)))
         if entry is None:
-            return None, f"the effect {eff.name!r} ({qualified_name(eff)}) has no compiled form"
+            return f"the effect {eff.name!r} ({qualified_name(eff)}) has no compiled form"
         effects.append(entry[0])
         reads |= set(entry[1])
     walls = []
     for wall, name in zip(pb.walls, pb.wall_names):
         form, why = _wall(wall, f"wall {name!r}")
         if form is None:
-            return None, why
+            return why
         walls.append(form)
     sides = []
     if reads & {"S0", "Q0", "S1", "Q1"}:
         if len(pb.side_walls) > 2:
-            return None, "more than two side walls"
+            return "more than two side walls"
         for k, wall in enumerate(pb.side_walls):
             form, why = _wall(wall, f"side wall {k}")
             if form is None:
-                return None, why
+                return why
             sides.append(form)
     side_kinds = [s[0] for s in sides] + [0] * (2 - len(sides))
     side_params = [s[1] for s in sides] + [[0.0] * N_WALL_PARAMETERS] * (2 - len(sides))
-    ints = np.array([model.n, closure, walls[0][0], walls[1][0], len(sides), *side_kinds, len(effects), *effects],
-                    dtype=np.intc)
+    ints = np.array([closure, walls[0][0], walls[1][0], len(sides), *side_kinds, len(effects), *effects])
     params = {"e_eff": pb.e_eff, "Fr": pb.Fr, "W": pb.W if pb.W is not None else np.inf}
-    doubles = np.array([model.h, pb.nu_bar, 1.0 / (pb.R_bar * pb.H), *pb.wall_speeds,
+    doubles = np.array([pb.nu_bar, 1.0 / (pb.R_bar * pb.H), *pb.wall_speeds,
                         *(float(params[k]) for k in tables.PARAMETERS),
                         *walls[0][1], *walls[1][1], *side_params[0], *side_params[1]], dtype=float)
-    plan = native.plan(ints, doubles, np.ascontiguousarray(model.r, dtype=float),
-                       np.ascontiguousarray(model.rf, dtype=float), np.ascontiguousarray(model.volume, dtype=float))
-    return CompiledKernel(plan, (model.n + 1) * model.nf, model.band), ""
+    return ints, doubles, len(effects)
 
 
 def band_solver(ab, band: int):

@@ -34,7 +34,7 @@ from ..core.numerics import COMPLEX_STEP
 from ..physics.boundaries import ImposedPlane
 from ..physics.eos import volume_fraction
 from ..physics.state import State
-from .base import DiscreteModel, collect_extra_sources, profile_name
+from .base import DiscreteModel, collect_extra_sources, profile_name, sign_changes
 
 N_COLOURS = 5  # (i + 3k) mod 5: nodes of one colour are ≥ 3 apart in the Manhattan metric
 STENCIL = ((0, 0), (1, 0), (-1, 0), (0, 1), (0, -1))
@@ -129,6 +129,17 @@ class CrossSectionModel(DiscreteModel):
     def locate(self, index: int) -> str:
         i, k = np.unravel_index(index, (self.ny + 1, self.nz + 1))
         return f"y/H = {self.y[i] / self.problem.H:.2f}, z/W = {self.z[k] / self.problem.W:+.2f}"
+
+    def kinks(self, z) -> list[str]:
+        """The closures' kinks, and where a side wall's contact switches branch along it."""
+        out = super().kinks(z)
+        s = self.state(z)
+        u, w = np.real(s.u), np.real(s.w)
+        for name, wall, col in (("front", self.front, -1), ("rear", self.rear, 0)):
+            for what, f in wall.switches(-u[:, col], w[:, col]).items():
+                out += [f"side wall {name!r}: {what}, y/H = {self.y[j] / self.problem.H:.2f}"
+                        for j in sign_changes(f)[:1]]
+        return out
 
     def depth_average(self, f):
         return (f * self.Lz).sum(axis=1) / self.problem.W

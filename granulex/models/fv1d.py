@@ -21,7 +21,7 @@ from typing import ClassVar
 
 import numpy as np
 from ..core.numerics import COMPLEX_STEP
-from .base import DiscreteModel
+from .base import DiscreteModel, sign_changes
 from .compiled import band_solver
 from .planes import ImposedPlanes, check_planes
 
@@ -168,6 +168,17 @@ class FV1DModel(DiscreteModel):
         """(traction S, energy flux Q) of a side wall at rest on the flow, at every node: the
         slip is −u and N = P, so S = (S/N)(−u, w) P (3.27) and Q = (Q/(N√T))(−u, w) P w (3.28)."""
         return wall.stress_ratio(-s.u, s.w) * s.P, wall.energy_flux(-s.u, s.w) * s.P * s.w
+
+    def kinks(self, z) -> list[str]:
+        """The closures' kinks, and where a side wall's contact switches branch (its
+        :meth:`~granulex.physics.boundaries.Wall.switches` at slip −u)."""
+        out = super().kinks(z)
+        if self.problem.side_walls and "side_walls" in {e.name for e in self.effects}:
+            s = self.state(z)
+            for name, wall in zip(("front", "rear"), self.problem.side_walls):  # z = +W/2, −W/2
+                for what, f in wall.switches(-np.real(s.u), np.real(s.w)).items():
+                    out += [f"side wall {name!r}: {what}, {self.locate(j)}" for j in sign_changes(f)[:1]]
+        return out
 
     def effect_momentum_terms(self, s, pressure_scale: float = 1.0):
         """The effects' streamwise force per unit volume, extra streamwise stress (at

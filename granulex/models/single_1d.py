@@ -53,6 +53,12 @@ class SingleSpecies1D(FV1DModel):
             return "newton, banded LU, compiled kernels (generated C, exact Jacobian)"
         return f"newton, banded LU, complex-step Jacobian (Python residual: {self.kernel_fallback})"
 
+    def budget_terms(self, z) -> dict:
+        if self.kernel is None:
+            return super().budget_terms(z)
+        terms = self.kernel.budget(z)  # by wall and by effect (the Python path names each term)
+        return dict(zip([f"wall_flux:{w}" for w in self.problem.wall_names] + [e.name for e in self.effects], terms))
+
     def jacobian(self, z):
         if self.kernel is not None:
             return self.kernel.jacobian(z)[0]

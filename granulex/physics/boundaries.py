@@ -70,6 +70,12 @@ class Wall(Boundary):
     @abc.abstractmethod
     def energy_flux(self, v, w): ...
 
+    def switches(self, v, w) -> dict:
+        """Functions of (v, w) whose change of sign switches the wall's flux model between
+        branches (e.g. sticking to sliding contacts): {what: array}. A side wall's switch
+        inside the flow is a kink of the sources, which limits what extrapolation gains."""
+        return {}
+
     def compiled_form(self):
         """``(kind, parameters)`` of this wall's S/N and Q/(N√T) in the generated, compiled
         kernels of the 1-D models (the kinds are listed by granulex.symbolic.fused), or None:

@@ -59,6 +59,8 @@ class RadialDistribution(Closure):
 
     family: ClassVar[str] = "radial_distribution"
     nu_max: ClassVar[float] = 1.0
+    #: volume fractions where g₀ changes form (a kink: continuous, with a jump in slope)
+    kinks: ClassVar[tuple[float, ...]] = ()
 
     @abc.abstractmethod
     def g0(self, nu):

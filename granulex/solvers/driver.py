@@ -6,20 +6,21 @@ continuation from an easier problem, then any registered rescue strategy that ap
 or the strategy ``solver.continuation`` names. The first guess of a model is its own, seeded
 by the solution of its :attr:`~granulex.models.base.DiscreteModel.warm_start` model and
 taken along its homotopies (:func:`first_guess`). :func:`solve_refined` doubles the grid
-until the Richardson estimate meets ``rtol``. Nothing here knows a particular model or
+until the Richardson estimate meets ``rtol``, and extrapolates on request. Nothing here knows a particular model or
 physics pack.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from attrs import define
 
 from ..core import registry
 from ..core.errors import ConvergenceError, OptionError
 from .continuation import Attempt, Continuation, homotopy
 from .diagnose import FALLBACK_HINT, best_hint, diagnose
 from .newton import newton_with_restarts, pseudo_transient
-from .richardson import richardson
+from .richardson import extrapolation_error, richardson
 
 MAX_INTERVALS = 16384  # the finest grid solve_refined tries
 
@@ -123,30 +124,69 @@ def check_physical(model, z, hist):
         raise ConvergenceError("the converged state is not finite", hist)
     if np.min(f["nu"]) <= 0 or np.max(f["nu"]) >= model.nu_max:
         raise ConvergenceError("the volume fraction left (0, ν_max)", hist, diagnose(model, z))
-    budget = np.array(list(model.residual(z, parts=True)[2].values()))
+    budget = np.array(list(model.budget_terms(z).values()))
     closure = abs(budget.sum()) / max(np.abs(budget).sum(), 1e-300)
     if not closure < 1e-6:
         raise ConvergenceError(f"the fluctuation-energy budget does not close ({closure:.1e}): a runaway state, "
                                "not a steady solution", hist, "", last_iterate=z)
 
 
+@define(frozen=True)
+class Refined:
+    """What :func:`solve_refined` returns: the finest solve (model, z, its residual history),
+    the continuation path, the error estimate by field and how it was made, the Newton
+    iterations of all grids, and — for an extrapolated solution — the solve on the grid twice
+    as coarse it is extrapolated with and the kinks its error estimate had to allow for."""
+
+    model: object
+    z: np.ndarray
+    history: list
+    path: list
+    error: dict
+    iterations: int
+    estimate: str
+    coarse: tuple | None = None
+    kinks: tuple = ()
+
+    @property
+    def extrapolated(self) -> bool:
+        return self.coarse is not None
+
+
 def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rtol: float | None,
-                  continuation: str = "auto"):
-    """Solve on ``grid`` and on a grid twice as coarse (the strategy applied on the coarse one,
-    whose solution starts the fine one) for a Richardson estimate; with ``rtol``, double the
-    grid until the estimate meets it. Returns (model, z, residual history, continuation
-    path, error estimate by field, Newton iterations)."""
-    if any(g % 2 for g in grid):
-        raise OptionError("grid", grid, "even numbers of intervals (the error estimate solves on half of each)")
-    coarse = solve_problem(problem, tuple(g // 2 for g in grid), tol, max_iter, model_cls=model_cls,
-                           continuation=continuation)
-    iterations = len(coarse[2]) - 1
+                  continuation: str = "auto", extrapolate: bool = False) -> Refined:
+    """Solve on ``grid`` and on a grid twice as coarse (the strategy applied on the coarsest,
+    whose solution starts the finer ones) for a Richardson estimate; with ``extrapolate``, also
+    on a grid four times as coarse, and the solution is the Richardson extrapolation of the two
+    finest, whose error the third estimates (granulex.solvers.richardson). With ``rtol``,
+    double the grid until the estimate meets it (at most MAX_INTERVALS)."""
+    levels = 3 if extrapolate else 2
+    factor = 2 ** (levels - 1)
+    if any(g % factor for g in grid) or any(g // factor < 2 for g in grid):
+        raise OptionError("grid", grid, "even numbers of intervals (the error estimate solves on half of each)"
+                          if not extrapolate else "multiples of 4 of at least 8 intervals (the extrapolated "
+                                                  "solution solves on a half and a quarter of each too)")
+    first = solve_problem(problem, tuple(g // factor for g in grid), tol, max_iter, model_cls=model_cls,
+                          continuation=continuation)
+    chain = [first]
+    for k in range(levels - 2, 0, -1):
+        chain.append(solve_problem(problem, tuple(g // 2**k for g in grid), tol, max_iter,
+                                   guess=(chain[-1][1], chain[-1][0]), model_cls=model_cls))
+    iterations = sum(len(c[2]) - 1 for c in chain)
     while True:
-        fine = solve_problem(problem, grid, tol, max_iter, guess=(coarse[1], coarse[0]), model_cls=model_cls)
+        fine = solve_problem(problem, grid, tol, max_iter, guess=(chain[-1][1], chain[-1][0]), model_cls=model_cls)
+        chain.append(fine)
         iterations += len(fine[2]) - 1
-        err = richardson(fine[:2], coarse[:2])
+        kinks = ()
+        if extrapolate:
+            kinks = tuple(fine[0].kinks(fine[1]))
+            err, estimate = extrapolation_error(fine[:2], chain[-2][:2], chain[-3][:2], kinks)
+        else:
+            err = richardson(fine[:2], chain[-2][:2])
+            estimate = "Richardson: the difference of the two finest grids / 3"
         if rtol is None or max(err.values()) <= rtol or max(grid) >= MAX_INTERVALS:
             break
-        coarse, grid = fine, tuple(2 * g for g in grid)
+        chain, grid = chain[-(levels - 1):], tuple(2 * g for g in grid)
     model, z, hist, path = fine
-    return model, z, hist, coarse[3] + path, err, iterations
+    return Refined(model, z, hist, first[3] + path, err, iterations, estimate,
+                   coarse=chain[-2][:2] if extrapolate else None, kinks=kinks)

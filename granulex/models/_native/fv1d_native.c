@@ -79,6 +79,53 @@ static void wall_eval(int kind, const double *par, double v, double w, double *o
     WALLS[kind](v, w, par, o);
 }
 
+/* The state the effect kernels read at node j (its node quantities already in p->node):
+   values v[] and derivatives d[3 * symbol + direction] along (u, l, pi). c: the closure's
+   G, G', Pt, Pt', η̃, η̃', κ̃, κ̃' at the node. */
+static void effect_state(const Plan *p, const double *z, int j, const double *c, double *v, double *d)
+{
+    const double *nd = p->node + (size_t)j * NODE_K;
+    const double u = z[NF * j], T = nd[N_T], w = nd[N_W], P = nd[N_P], nu = nd[N_NU];
+    const double nu_l = nd[N_NUL], nu_p = nd[N_NUP];
+    memset(d, 0, sizeof(double) * 3 * NSYM);
+    v[S_U] = u; d[3 * S_U] = 1.0;
+    v[S_T] = T; d[3 * S_T + 1] = T;
+    v[S_W] = w; d[3 * S_W + 1] = 0.5 * w;
+    v[S_P] = P; d[3 * S_P + 2] = P;
+    v[S_NU] = nu; d[3 * S_NU + 1] = nu_l; d[3 * S_NU + 2] = nu_p;
+    v[S_G] = c[0]; d[3 * S_G + 1] = c[1] * nu_l; d[3 * S_G + 2] = c[1] * nu_p;
+    v[S_ETA] = nd[N_ETA]; d[3 * S_ETA + 1] = nd[N_ETAL]; d[3 * S_ETA + 2] = nd[N_ETAP];
+    v[S_KAPPA] = nd[N_KAP]; d[3 * S_KAPPA + 1] = nd[N_KAPL]; d[3 * S_KAPPA + 2] = nd[N_KAPP];
+    v[S_R] = p->r[j];
+    for (int k = 0; k < 2; k++) {
+        const int si = S_S0 + 2 * k, qi = S_Q0 + 2 * k;
+        v[si] = v[qi] = 0.0;
+        if (k >= p->n_side) continue;
+        /* side wall k at rest on the flow: slip −u, N = P (3.27)-(3.28) */
+        double o[6];
+        WALLS[p->side_kind[k]](-u, w, p->side_par[k], o);
+        v[si] = o[0] * P;
+        d[3 * si] = -o[1] * P; d[3 * si + 1] = o[2] * 0.5 * w * P; d[3 * si + 2] = o[0] * P;
+        v[qi] = o[3] * P * w;
+        d[3 * qi] = -o[4] * P * w; d[3 * qi + 1] = (o[5] * 0.5 * w + 0.5 * o[3]) * P * w; d[3 * qi + 2] = v[qi];
+    }
+}
+
+/* node-local quantities of node j into p->node; the closure's outputs into c */
+static void node_quantities(Plan *p, const double *z, int j, double *c)
+{
+    double *nd = p->node + (size_t)j * NODE_K;
+    const double l = z[NF * j + 1], pi = z[NF * j + 2];
+    const double T = exp(l), w = exp(0.5 * l), P = exp(pi), pt = P / T;
+    const double nu = invert_eos(p, pt);
+    CLOSURES[p->closure](nu, c); /* G, G', Pt, Pt', eta~, eta~', kappa~, kappa~' */
+    const double nu_l = -pt / c[3], nu_p = pt / c[3];
+    nd[N_T] = T; nd[N_W] = w; nd[N_P] = P; nd[N_NU] = nu; nd[N_NUL] = nu_l; nd[N_NUP] = nu_p;
+    nd[N_ETA] = c[4] * w; nd[N_ETAL] = c[5] * nu_l * w + 0.5 * c[4] * w; nd[N_ETAP] = c[5] * nu_p * w;
+    nd[N_KAP] = c[6] * w; nd[N_KAPL] = c[7] * nu_l * w + 0.5 * c[6] * w; nd[N_KAPP] = c[7] * nu_p * w;
+    for (int k = 0; k < 12; k++) nd[N_F + k] = 0.0;
+}
+
 /* the Jacobian entry J[row, col], band storage of solve_banded */
 #define AB(row, col) ab[(size_t)(band + (row) - (col)) * N + (col)]
 
@@ -92,41 +139,11 @@ static void evaluate(Plan *p, const double *z, double *R, double *ab)
     /* ---- node-local quantities and their derivatives along (u, l, pi) ---- */
     for (int j = 0; j <= n; j++) {
         double *nd = q + (size_t)j * NODE_K;
-        const double u = z[NF * j], l = z[NF * j + 1], pi = z[NF * j + 2];
-        const double T = exp(l), w = exp(0.5 * l), P = exp(pi), pt = P / T;
-        const double nu = invert_eos(p, pt);
         double c[8];
-        CLOSURES[p->closure](nu, c); /* G, G', Pt, Pt', eta~, eta~', kappa~, kappa~' */
-        const double nu_l = -pt / c[3], nu_p = pt / c[3];
-        nd[N_T] = T; nd[N_W] = w; nd[N_P] = P; nd[N_NU] = nu; nd[N_NUL] = nu_l; nd[N_NUP] = nu_p;
-        nd[N_ETA] = c[4] * w; nd[N_ETAL] = c[5] * nu_l * w + 0.5 * c[4] * w; nd[N_ETAP] = c[5] * nu_p * w;
-        nd[N_KAP] = c[6] * w; nd[N_KAPL] = c[7] * nu_l * w + 0.5 * c[6] * w; nd[N_KAPP] = c[7] * nu_p * w;
-        for (int k = 0; k < 12; k++) nd[N_F + k] = 0.0;
+        node_quantities(p, z, j, c);
         if (p->n_eff == 0) continue;
-        /* the state the effect kernels read: values v[] and derivatives d[3 * symbol + direction] */
         double v[NSYM], d[3 * NSYM];
-        memset(d, 0, sizeof d);
-        v[S_U] = u; d[3 * S_U] = 1.0;
-        v[S_T] = T; d[3 * S_T + 1] = T;
-        v[S_W] = w; d[3 * S_W + 1] = 0.5 * w;
-        v[S_P] = P; d[3 * S_P + 2] = P;
-        v[S_NU] = nu; d[3 * S_NU + 1] = nu_l; d[3 * S_NU + 2] = nu_p;
-        v[S_G] = c[0]; d[3 * S_G + 1] = c[1] * nu_l; d[3 * S_G + 2] = c[1] * nu_p;
-        v[S_ETA] = nd[N_ETA]; d[3 * S_ETA + 1] = nd[N_ETAL]; d[3 * S_ETA + 2] = nd[N_ETAP];
-        v[S_KAPPA] = nd[N_KAP]; d[3 * S_KAPPA + 1] = nd[N_KAPL]; d[3 * S_KAPPA + 2] = nd[N_KAPP];
-        v[S_R] = r[j];
-        for (int k = 0; k < 2; k++) {
-            const int si = S_S0 + 2 * k, qi = S_Q0 + 2 * k;
-            v[si] = v[qi] = 0.0;
-            if (k >= p->n_side) continue;
-            /* side wall k at rest on the flow: slip −u, N = P (3.27)-(3.28) */
-            double o[6];
-            wall_eval(p->side_kind[k], p->side_par[k], -u, w, o);
-            v[si] = o[0] * P;
-            d[3 * si] = -o[1] * P; d[3 * si + 1] = o[2] * 0.5 * w * P; d[3 * si + 2] = o[0] * P;
-            v[qi] = o[3] * P * w;
-            d[3 * qi] = -o[4] * P * w; d[3 * qi + 1] = (o[5] * 0.5 * w + 0.5 * o[3]) * P * w; d[3 * qi + 2] = v[qi];
-        }
+        effect_state(p, z, j, c, v, d);
         for (int e = 0; e < p->n_eff; e++) EFFECTS[p->eff[e]](v, d, p->par, nd + N_F);
     }
 
@@ -397,6 +414,59 @@ static PyObject *py_evaluate(PyObject *self, PyObject *args)
     Py_RETURN_NONE;
 }
 
+/* The signed terms of the fluctuation-energy budget: r Q through each bounding wall, then the
+   r-weighted volume integral of each effect's energy sources (out: 2 + number of effects). */
+static PyObject *py_budget(PyObject *self, PyObject *args)
+{
+    PyObject *cap, *zo, *oo;
+    if (!PyArg_ParseTuple(args, "OOO", &cap, &zo, &oo)) return NULL;
+    Plan *p = (Plan *)PyCapsule_GetPointer(cap, "fv1d_plan");
+    if (!p) return NULL;
+    const int n = p->n;
+    Py_buffer zb, ob;
+    if (get_buffer(zo, &zb, 0, (Py_ssize_t)(n + 1) * NF, sizeof(double), "z") < 0) return NULL;
+    if (get_buffer(oo, &ob, 1, 2 + p->n_eff, sizeof(double), "out") < 0) { PyBuffer_Release(&zb); return NULL; }
+    const double *z = (const double *)zb.buf;
+    double *out = (double *)ob.buf;
+    double *C = (double *)malloc(sizeof(double) * 8 * (size_t)(n + 1));
+    for (int j = 0; j <= n; j++) node_quantities(p, z, j, C + 8 * j);
+    double tau[2], Q[2];
+    for (int k = 0; k < 2; k++) {
+        const int j = k ? n : 0;
+        const double *nd = p->node + (size_t)j * NODE_K;
+        double o[6];
+        WALLS[p->wall_kind[k]](p->U[k] - z[NF * j], nd[N_W], p->wall_par[k], o);
+        tau[k] = (k ? 1.0 : -1.0) * o[0] * nd[N_P];
+        Q[k] = o[3] * nd[N_P] * nd[N_W];
+    }
+    out[0] = p->r[0] * Q[0];
+    out[1] = p->r[n] * Q[1];
+    for (int e = 0; e < p->n_eff; e++) out[2 + e] = 0.0;
+    for (int j = 0; j <= n; j++) {
+        /* the nodal shear production: the mean of the two faces' η γ̇², at a wall τ²/η for one */
+        double Pi = 0.0;
+        for (int f = j - 1; f <= j; f++) {
+            if (f < 0 || f >= n) {
+                const int k = f < 0 ? 0 : 1;
+                Pi += 0.5 * tau[k] * tau[k] / p->node[(size_t)j * NODE_K + N_ETA];
+                continue;
+            }
+            const double g = p->rf[f] * (z[NF * (f + 1)] / p->r[f + 1] - z[NF * f] / p->r[f]) / p->h;
+            Pi += 0.5 * 0.5 * (p->node[(size_t)f * NODE_K + N_ETA] + p->node[(size_t)(f + 1) * NODE_K + N_ETA]) * g * g;
+        }
+        double v[NSYM], d[3 * NSYM];
+        effect_state(p, z, j, C + 8 * j, v, d);
+        for (int e = 0; e < p->n_eff; e++) {
+            double o[12] = {0};
+            EFFECTS[p->eff[e]](v, d, p->par, o);
+            out[2 + e] += p->V[j] * p->r[j] * (o[4] + EFFECT_PI_COEF[p->eff[e]] * Pi);
+        }
+    }
+    free(C);
+    PyBuffer_Release(&zb); PyBuffer_Release(&ob);
+    Py_RETURN_NONE;
+}
+
 /* T, √T, P and ν at the nodes (out: 4 × (n + 1), by quantity) */
 static PyObject *py_nodes(PyObject *self, PyObject *args)
 {
@@ -519,6 +589,7 @@ static PyObject *py_closure(PyObject *self, PyObject *args)
 static PyMethodDef methods[] = {
     {"plan", py_plan, METH_VARARGS, "plan(ints, doubles, r, rf, V): the fixed data of one model on one grid"},
     {"evaluate", py_evaluate, METH_VARARGS, "evaluate(plan, z, R, ab or None): residual into R, Jacobian into ab"},
+    {"budget", py_budget, METH_VARARGS, "budget(plan, z, out): r Q at the two walls, then each effect's energy integral"},
     {"nodes", py_nodes, METH_VARARGS, "nodes(plan, z, out): T, sqrt T, P and nu at the nodes into out (4 x (n+1))"},
     {"band_solve", py_band_solve, METH_VARARGS, "band_solve(ab, band, b): b <- A^-1 b (band LU); 0 or the singular pivot"},
     {"wall", py_wall, METH_VARARGS, "wall(kind, v, w, parameters): S/N, d/dv, d/dw, Q/(N sqrt T), d/dv, d/dw"},
