@@ -30,11 +30,16 @@ _registered: dict[str, dict[str, type]] = {g: {} for g in GROUPS}
 _entry_points_loaded: set[str] = set()
 
 
+_installed = []  # every installed entry point, read once (each read scans every installed distribution)
+
+
 def _load_entry_points(group: str) -> None:
     if group in _entry_points_loaded:
         return
     _entry_points_loaded.add(group)
-    for ep in entry_points(group=group):
+    if not _installed:
+        _installed.append(entry_points())
+    for ep in _installed[0].select(group=group):
         # run-time registrations win over installed ones of the same name
         _registered[group].setdefault(ep.name, ep)
 

@@ -7,13 +7,17 @@ def plot_solution(sol, path=None):
     """u/U, √T/U and ν across the flow (with the further profiles of the same kind dashed),
     and the cross-section fields below them for a 2-D solution. Returns the figure, or
     writes it as a PNG to ``path`` and closes it."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     two_d = "z_over_W" in sol.fields_2d
-    fig, axes = plt.subplots(2 if two_d else 1, 3, figsize=(10, 7.2 if two_d else 3.6), squeeze=False)
+    size = (10, 7.2 if two_d else 3.6)
+    if path is None:  # a figure pyplot manages (shown by notebooks and plt.show())
+        import matplotlib.pyplot as plt
+
+        fig = plt.figure(figsize=size)
+    else:  # drawn straight to the file: pyplot and its backends are not imported (start-up cost)
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=size)
+    axes = fig.subplots(2 if two_d else 1, 3, squeeze=False)
     y = sol.y_over_H
     U = sol.scales["U_m_per_s"]
     labels = ("$u/U$", "$T^{1/2}/U$", r"$\nu$")
@@ -39,8 +43,10 @@ def plot_solution(sol, path=None):
             ax.set_xlabel("$z/W$")
             ax.set_ylabel("$y/H$")
     fig.suptitle(sol.title or "granulex solution", fontsize=10)
-    fig.tight_layout()
+    if two_d:
+        fig.tight_layout()
+    else:  # fixed margins: tight_layout measures every text, a third of the drawing time
+        fig.subplots_adjust(left=0.06, right=0.985, bottom=0.15, top=0.76, wspace=0.28)
     if path is not None:
         fig.savefig(path, dpi=120)
-        plt.close(fig)
     return fig

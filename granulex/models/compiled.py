@@ -67,8 +67,13 @@ class CompiledKernel:
         self._n_effects = n_effects
 
     def residual(self, z):
+        """R(z). The Jacobian at z is evaluated in the same pass (it costs a third more) and
+        kept: Newton asks for it at the iterate its line search has just accepted."""
+        z = np.array(z, dtype=float)
         R = np.empty(z.size)
-        native.evaluate(self._plan, np.ascontiguousarray(z, dtype=float), R, None)
+        ab = np.empty(self._shape)
+        native.evaluate(self._plan, z, R, ab)
+        self._last = (z, ab)
         return R
 
     def budget(self, z) -> np.ndarray:
@@ -85,11 +90,14 @@ class CompiledKernel:
         return out
 
     def jacobian(self, z):
-        """(band storage of the Jacobian for scipy.linalg.solve_banded / :func:`band_solver`, R)."""
+        """The Jacobian at z in the band storage of scipy.linalg.solve_banded (:func:`band_solver`)."""
+        last = getattr(self, "_last", None)
+        if last is not None and np.array_equal(last[0], z):
+            return last[1].copy()
         R = np.empty(z.size)
         ab = np.empty(self._shape)
         native.evaluate(self._plan, np.ascontiguousarray(z, dtype=float), R, ab)
-        return ab, R
+        return ab
 
 
 _SPECS: dict = {}  # id(problem) -> (weak reference to it, its kernel parameters or why it has none)

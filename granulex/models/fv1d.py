@@ -90,10 +90,11 @@ class FV1DModel(DiscreteModel):
     def locate(self, index: int) -> str:
         return f"x/H = {self.x[index] / self.problem.H:.2f}"
 
-    @property
+    @cached_property
     def log_unknowns(self):
         mask = np.zeros((self.n + 1, self.nf), dtype=bool)
         mask[:, [self.field_names.index(f) for f in self.log_fields]] = True
+        mask.flags.writeable = False
         return mask.ravel()
 
     # ------------------------------------------------------------------ Jacobian
@@ -174,9 +175,9 @@ class FV1DModel(DiscreteModel):
         :meth:`~granulex.physics.boundaries.Wall.switches` at slip −u)."""
         out = super().kinks(z)
         if self.problem.side_walls and "side_walls" in {e.name for e in self.effects}:
-            s = self.state(z)
+            nodes = self.fields(z)
             for name, wall in zip(("front", "rear"), self.problem.side_walls):  # z = +W/2, −W/2
-                for what, f in wall.switches(-np.real(s.u), np.real(s.w)).items():
+                for what, f in wall.switches(-nodes["u"], nodes["w"]).items():
                     out += [f"side wall {name!r}: {what}, {self.locate(j)}" for j in sign_changes(f)[:1]]
         return out
 

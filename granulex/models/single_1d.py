@@ -61,7 +61,7 @@ class SingleSpecies1D(FV1DModel):
 
     def jacobian(self, z):
         if self.kernel is not None:
-            return self.kernel.jacobian(z)[0]
+            return self.kernel.jacobian(z)
         return super().jacobian(z)
 
     def state(self, z):

@@ -41,23 +41,35 @@ def nested(fine, coarse) -> bool:
     return len(fine) == len(coarse) > 0 and all(f == 2 * (c - 1) + 1 for f, c in zip(fine, coarse))
 
 
+def _midpoints(a):
+    """Values half-way between the entries of ``a`` along axis 0 by cubic interpolation (the
+    four nearest entries; one-sided at the ends), or linear with fewer than four entries."""
+    if a.shape[0] < 4:
+        return 0.5 * (a[1:] + a[:-1])
+    mid = np.empty((a.shape[0] - 1,) + a.shape[1:])
+    mid[1:-1] = (-a[:-3] + 9.0 * a[1:-2] + 9.0 * a[2:-1] - a[3:]) / 16.0
+    mid[0] = (5.0 * a[0] + 15.0 * a[1] - 5.0 * a[2] + a[3]) / 16.0
+    mid[-1] = (5.0 * a[-1] + 15.0 * a[-2] - 5.0 * a[-3] + a[-4]) / 16.0
+    return mid
+
+
 def upsample(c):
-    """Linear interpolation of a nodal array of the coarse grid to the nodes of the fine grid
-    (midpoints are the means of their neighbours, along each axis in turn)."""
+    """A nodal array of the coarse grid interpolated to the nodes of the fine grid: the common
+    nodes kept, the midpoints by cubic interpolation along each axis in turn (error O(h⁴) of
+    the array's fourth derivative)."""
     out = np.asarray(c, dtype=float)
     for axis in range(out.ndim):
-        a = np.moveaxis(out, axis, 0)
+        a = np.moveaxis(out, axis, 0) if out.ndim > 1 else out
         new = np.empty((2 * a.shape[0] - 1,) + a.shape[1:])
         new[::2] = a
-        new[1::2] = 0.5 * (a[1:] + a[:-1])
-        out = np.moveaxis(new, 0, axis)
+        new[1::2] = _midpoints(a)
+        out = np.moveaxis(new, 0, axis) if out.ndim > 1 else new
     return out
 
 
 def extrapolate_array(fine, coarse, order: float = SCHEME_ORDER):
-    """f_h + (f_h − f_2h)/(2^p − 1) at every node of the fine grid: exact at the common nodes,
-    with the correction interpolated linearly between them (the correction is O(h²), so its
-    interpolation error is O(h⁴))."""
+    """f_h + (f_h − f_2h)/(2^p − 1) at every node of the fine grid: at the common nodes, and with
+    the correction (an O(h²) smooth function) interpolated between them (:func:`upsample`)."""
     fine = np.asarray(fine, dtype=float)
     return fine + upsample((every_other(fine) - np.asarray(coarse, dtype=float)) / (2.0**order - 1.0))
 

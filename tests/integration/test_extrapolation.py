@@ -1,0 +1,95 @@
+"""Richardson-extrapolated solutions (solver.extrapolate): their order of convergence, the
+honesty of their error estimate with and without kinks, the rtol knob, and bad input."""
+
+import numpy as np
+import pytest
+
+import granulex
+from granulex.core.errors import OptionError
+from granulex.io.convert import problem_from_scene
+from tests.conftest import assert_scene_error, example_dict, scene_from
+
+
+def _profiles(sol):
+    return {"u": sol.u_over_U, "w": sol.sqrtT_over_U, "nu": sol.nu}
+
+
+@pytest.fixture(scope="module")
+def references():
+    """The extrapolation of n = 1024 with n = 512 (error ~1e-10 where smooth, ~1e-8 with kinks)."""
+    out = {}
+    for name in ("symmetric_couette", "rectilinear_fig3_2"):
+        pb = problem_from_scene(granulex.load_scene(name))
+        sol = granulex.solve(pb, n=1024, extrapolate=True)
+        out[name] = (pb, sol.y_over_H, _profiles(sol))
+    return out
+
+
+def true_error(sol, reference) -> float:
+    _, x, ref = reference
+    return max(float(np.max(np.abs(v - np.interp(sol.y_over_H, x, ref[k])))) for k, v in _profiles(sol).items())
+
+
+def test_the_extrapolated_solution_converges_faster_than_second_order(references):
+    pb = references["symmetric_couette"][0]
+    plain = [true_error(granulex.solve(pb, n=n), references["symmetric_couette"]) for n in (32, 64, 128)]
+    ext = [true_error(granulex.solve(pb, n=n, extrapolate=True), references["symmetric_couette"]) for n in (32, 64, 128)]
+    orders = np.log2(np.array(ext[:-1]) / np.array(ext[1:]))
+    assert np.all(orders > 3.0), orders  # measured 3.2-3.5 (the plain scheme: 2.0)
+    assert np.all(np.array(ext) < 0.05 * np.array(plain))
+
+
+def test_the_extrapolated_error_estimate_bounds_the_true_error_where_smooth(references):
+    pb = references["symmetric_couette"][0]
+    for n in (32, 64, 128):
+        sol = granulex.solve(pb, n=n, extrapolate=True)
+        true = true_error(sol, references["symmetric_couette"])
+        assert sol.extrapolated and not sol.provenance["kinks"]
+        assert true <= sol.error <= 10 * true, (n, true, sol.error)
+
+
+def test_a_kink_is_named_and_its_estimate_stays_on_the_safe_side(references):
+    """The Fig. 3.2 channel crosses the saturation of the side walls' friction flux (2.89):
+    the extrapolation's error is then erratic in n, and the estimate is the undivided
+    difference of two extrapolations."""
+    pb = references["rectilinear_fig3_2"][0]
+    for n in (32, 64, 128, 256):
+        sol = granulex.solve(pb, n=n, extrapolate=True)
+        assert any("friction flux saturates (2.89)" in k for k in sol.provenance["kinks"])
+        assert "undivided" in sol.error_estimate_method
+        assert true_error(sol, references["rectilinear_fig3_2"]) <= sol.error
+
+
+def test_rtol_with_extrapolation_meets_the_request(references):
+    pb = references["symmetric_couette"][0]
+    sol = granulex.solve(pb, n=16, rtol=1e-7, extrapolate=True)
+    assert sol.tolerance_met and sol.error <= 1e-7
+    assert true_error(sol, references["symmetric_couette"]) <= 1e-7
+    assert sol.n < granulex.solve(pb, n=16, rtol=1e-7).n  # coarser than the second-order scheme needs
+
+
+def test_extrapolated_outputs_keep_the_fine_grid_budget_and_extrapolate_the_walls():
+    plain = granulex.solve("rectilinear_fig3_2", n=64)
+    coarse = granulex.solve("rectilinear_fig3_2", n=32)
+    ext = granulex.solve("rectilinear_fig3_2", n=64, extrapolate=True)
+    assert ext.budget_closure < 1e-10 and ext.energy_budget == pytest.approx(plain.energy_budget, rel=1e-9)
+    for a, b, e in zip(plain.walls, coarse.walls, ext.walls):
+        assert e["slip_over_U"] == pytest.approx((4 * a["slip_over_U"] - b["slip_over_U"]) / 3, rel=1e-9)
+    assert ext.summary()["extrapolated"] is True and "Richardson extrapolation" in ext.summary()["error_estimate_method"]
+    # the extrapolation moves the profiles by about the second-order scheme's error estimate
+    shift = np.max(np.abs(ext.u_over_U - plain.u_over_U))
+    assert 0.3 * plain.error <= shift <= 3 * plain.error
+
+
+def test_bad_extrapolation_options_are_named():
+    with pytest.raises(OptionError) as err:
+        granulex.solve("symmetric_couette", n=18, extrapolate=True)
+    assert err.value.field == "grid"
+    with pytest.raises(OptionError) as err:
+        granulex.solve("symmetric_couette", extrapolate="yes")
+    assert err.value.field == "extrapolate"
+    d = example_dict("symmetric_couette")
+    d["solver"] = {"extrapolate": "yes"}
+    assert_scene_error(d, "solver.extrapolate", exact=True)
+    d["solver"] = {"extrapolate": True, "points": 32}
+    assert granulex.solve(scene_from(d)).extrapolated
