@@ -94,6 +94,16 @@ class ExactMixtureTheory(MixtureTheory):
 
     # ---- state
     def _state(self, nu_A, nu_B):
+        """The quantities every closure function of a state shares (number densities, ξ, g_ij,
+        K_ij), computed once per state: a model's state evaluates all of them on the same arrays."""
+        last = self.__dict__.get("_last_state")
+        if last is not None and last[0] is nu_A and last[1] is nu_B:
+            return last[2]
+        out = self._compute_state(nu_A, nu_B)
+        self._last_state = (nu_A, nu_B, out)  # holding the arrays keeps their identity unique
+        return out
+
+    def _compute_state(self, nu_A, nu_B):
         _check_fraction_pair(nu_A, nu_B)
         nu_A, nu_B = np.asarray(nu_A), np.asarray(nu_B)
         r, rr = self.r, self._rr

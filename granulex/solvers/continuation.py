@@ -22,7 +22,7 @@ from attrs import define
 
 from ..core.errors import ConvergenceError
 from .diagnose import diagnose
-from .newton import MAX_LOG_STEP, newton, pseudo_transient
+from .newton import MAX_LOG_STEP, newton, newton_with_restarts, pseudo_transient
 
 CONTINUATION_MAX_STEPS = 60
 CONTINUATION_MAX_JUMP = 1.0  # largest change of ln T or ln P accepted in one continuation step
@@ -304,8 +304,9 @@ class AutoContinuation(Continuation):
         if not route.moving:
             raise ConvergenceError("no easier problem to continue from", [], "")
         model = attempt.model(route.at(0.0))
-        try:
-            z, hist = newton(model, attempt.first_guess(model), attempt.tol, attempt.max_iter)
+        guess = attempt.first_guess(model)
+        try:  # with the hotter and colder restarts of a default guess: the easy problem can be cold too
+            z, hist = newton_with_restarts(model, guess, attempt.tol, attempt.max_iter, True, [])
         except ConvergenceError:
-            z, hist = pseudo_transient(model, attempt.first_guess(model), attempt.tol)
+            z, hist = pseudo_transient(model, guess, attempt.tol)
         return follow(route, attempt, z, hist)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 FALLBACK_HINT = "Newton stalled; continuation did not reach the scene"
+#: T/U² (U: the fastest wall) below which a failed iterate's temperature has collapsed everywhere
+COLLAPSE = 1e-6
 
 
 def diagnose(model, z) -> str:
@@ -19,6 +21,11 @@ def diagnose(model, z) -> str:
         return (f"a layer near ν_c formed at {model.locate(j)} (ν = {nu[j]:.3f}): "
                 "the collisional theory does not apply")
     T = np.real(s.T).ravel()
+    drive = max(abs(v) for v in getattr(model.problem, "wall_speeds", (1.0,))) or 1.0
+    if np.max(T) < COLLAPSE * drive**2:
+        return (f"the granular temperature collapses everywhere (√T/U ≤ {np.sqrt(np.max(T)) / drive:.1e}): the walls "
+                f"supply too little fluctuation energy to keep the grains agitated against their dissipation "
+                f"(e_eff = {model.problem.e_eff:.3g}), so there is no sheared steady state on this branch")
     k = int(np.argmin(T))
     if T[k] < 1e-3 * np.max(T):
         return (f"the granular temperature collapses at {model.locate(k)} (T_min/T_max = {T[k] / np.max(T):.1e}): "
