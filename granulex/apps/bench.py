@@ -9,15 +9,23 @@ extrapolation of the finest default solutions, checked against a tight ``solve_b
 * ``work_precision.json`` — rows {scene, method, n, error, time_s, peak_mb, converged};
 * ``work_precision.md`` — the table, the speed ratios of the default solver to each
   baseline at matched error, and the observed orders of convergence;
-* ``work_precision.png`` (error vs time, log–log, one line per method) and ``order.png``.
+* ``work_precision.png`` (error vs time, log–log, one line per method) and ``order.png``;
+* the targets of the performance issue, each marked reached or not with its measured
+  number (``targets.md``, ``targets.png``; the full run also measures the start-up costs in
+  fresh processes, as ``granulex bench --startup``).
 
-Timings are measurements, reported as ratios from one run on one machine; no test
-asserts them.
+The default solver runs twice: plain (``newton``: the second-order scheme) and with its
+Richardson-extrapolated output (``newton_extrapolated``, ``solve(extrapolate=True)``); "the
+default solver" at an error is the faster of the two that meets it.
+
+Timings are measurements, reported as ratios from one run on one machine (with the load
+average it ran at); no test asserts them.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import time
 import tracemalloc
 from pathlib import Path
@@ -35,8 +43,10 @@ ONE_D = ("rectilinear_fig3_2", "symmetric_couette", "couette_fig3_5")
 # a gas-grain flow, Chapter 4), each with its scene's model
 OTHER_MODELS_1D = ("binary_fig3_8", "gas_fig4_5")
 TWO_D = ("cross_section_fig3_2",)
-TARGETS_1D = (1e-4, 1e-6)
+TARGETS_1D = (1e-4, 1e-6, 1e-8)
 TARGETS_2D = (1e-3, 1e-4)
+DEFAULT_METHODS = ("newton", "newton_extrapolated")  # the default solver, plain and extrapolated
+REFERENCE_TOLERANCE = 5e-12  # Newton's residual for the references (the round-off floor at n = 8192 is ~3e-12)
 
 
 # ------------------------------------------------------------------ runners
@@ -55,9 +65,13 @@ def _timed(fn, repeats: int):
     return float(np.median(times)), result, float(peak)
 
 
-def _newton_1d(problem, n, model=None):
-    sol = solve(problem, n=n, model=model)
+def _newton_1d(problem, n, model=None, extrapolate=False, tol=None):
+    sol = solve(problem, n=n, model=model, extrapolate=extrapolate, tol=tol)
     return sol.y_over_H, {"u": sol.u_over_U, "w": sol.sqrtT_over_U, "nu": sol.nu}, True
+
+
+def _extrapolated_1d(model=None):
+    return lambda problem, n: _newton_1d(problem, n, model, extrapolate=True)
 
 
 def _picard(problem, n):
@@ -77,8 +91,8 @@ def _bvp(jac):
     return run
 
 
-def _newton_2d(problem, grid):
-    sol = solve(problem, grid=grid, model="cross_section")
+def _newton_2d(problem, grid, extrapolate=False, tol=None):
+    sol = solve(problem, grid=grid, model="cross_section", extrapolate=extrapolate, tol=tol)
     f = sol.fields_2d
     grid = (sol.y_over_H, f["z_over_W"])
     return grid, {"u": f["u_over_U_2d"], "w": f["sqrtT_over_U_2d"], "nu": f["nu_2d"]}, True
@@ -94,16 +108,16 @@ def _adi(problem, grid):
 
 # ------------------------------------------------------------------ references and errors
 def reference_1d(problem, n: int, model=None):
-    """Richardson extrapolation (4 f_h − f_2h)/3 of default solutions on n and n/2."""
-    x, fine, _ = _newton_1d(problem, n, model)
-    _, coarse, _ = _newton_1d(problem, n // 2, model)
-    return x[::2], {k: (4 * fine[k][::2] - coarse[k]) / 3 for k in FIELDS}
+    """The extrapolated default solution on n (with n/2 and n/4), Newton converged to near
+    round-off (REFERENCE_TOLERANCE): its error is ~1e-11 where the solution is smooth and
+    ~1e-9 where it crosses a kink."""
+    x, f, _ = _newton_1d(problem, n, model, extrapolate=True, tol=REFERENCE_TOLERANCE)
+    return x, f
 
 
 def reference_2d(problem, grid: tuple):
-    (y, z), fine, _ = _newton_2d(problem, grid)
-    _, coarse, _ = _newton_2d(problem, tuple(g // 2 for g in grid))
-    return (y[::2], z[::2]), {k: (4 * fine[k][::2, ::2] - coarse[k]) / 3 for k in FIELDS}
+    (y, z), f, _ = _newton_2d(problem, grid, extrapolate=True)
+    return (y, z), f
 
 
 def error_1d(x, fields, ref) -> float:
@@ -125,13 +139,15 @@ def error_2d(grid, fields, ref) -> float:
 def plan(quick: bool) -> dict:
     if quick:
         return {"repeats": 1, "newton": (16, 32, 64, 128), "picard": (16, 32, 64), "bvp": (1e-3, 1e-4, 1e-5),
-                "reference": 1024, "scenes_1d": ONE_D[:1] + ONE_D[1:2], "rtol": (1e-3, 1e-4, 1e-5), "newton_2d": ((8, 20), (16, 40)), "square_2d": (), "adi": ((8, 20),),
-                "reference_2d": (32, 80), "other_models": OTHER_MODELS_1D}
-    return {"repeats": 3, "newton": (16, 32, 64, 128, 256, 512, 1024), "picard": (16, 32, 64, 128, 256, 512, 1024),
-            "bvp": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8), "reference": 4096, "scenes_1d": ONE_D, "rtol": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7),
+                "reference": 1024, "scenes_1d": ONE_D[:1] + ONE_D[1:2], "rtol": (1e-3, 1e-4, 1e-5),
+                "newton_2d": ((8, 20), (16, 40)), "square_2d": (), "adi": ((8, 20),), "reference_2d": (32, 80),
+                "other_models": OTHER_MODELS_1D, "startup": False}
+    return {"repeats": 3, "newton": (16, 32, 48, 64, 96, 128, 192, 256, 384, 512, 768, 1024),
+            "picard": (16, 32, 64, 128, 256, 512, 1024), "bvp": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8),
+            "reference": 8192, "scenes_1d": ONE_D, "rtol": (1e-3, 1e-4, 1e-5, 1e-6, 1e-7),
             "newton_2d": ((8, 20), (16, 40), (32, 80), (64, 160)), "square_2d": ((64, 64),),
-            "adi": ((8, 20), (16, 40), (32, 80)),
-            "reference_2d": (128, 320), "other_models": OTHER_MODELS_1D}
+            "adi": ((8, 20), (16, 40), (32, 80)), "reference_2d": (128, 320), "other_models": OTHER_MODELS_1D,
+            "startup": True}
 
 
 def run(quick: bool = False, log=print) -> dict:
@@ -141,7 +157,8 @@ def run(quick: bool = False, log=print) -> dict:
         problem = problem_from_scene(load_scene(name))
         note(f"{name}: the reference, Richardson-extrapolated from {p['reference']} intervals ...")
         ref = reference_1d(problem, p["reference"])
-        methods = [("newton", _newton_1d, p["newton"]), ("picard", _picard, p["picard"]),
+        methods = [("newton", _newton_1d, p["newton"]), ("newton_extrapolated", _extrapolated_1d(), p["newton"]),
+                   ("picard", _picard, p["picard"]),
                    ("solve_bvp", _bvp("complex-step"), p["bvp"]), ("solve_bvp_fd_jacobian", _bvp(None), p["bvp"][:3])]
         for method, fn, params in methods:
             for param in params:
@@ -153,22 +170,26 @@ def run(quick: bool = False, log=print) -> dict:
         x, f, ok = _bvp("complex-step")(problem, 1e-9)
         checks[name] = {"reference_vs_tight_solve_bvp": error_1d(x, f, ref) if ok else None}
         if name == ONE_D[0]:
-            accuracy_knob = [_rtol_row(problem, rtol, ref) for rtol in steps(p["rtol"], f"{name}: solve(rtol)")]
+            accuracy_knob = [_rtol_row(problem, rtol, ref, extrapolate)
+                             for extrapolate in (False, True) for rtol in steps(p["rtol"], f"{name}: solve(rtol)")]
     for name in p["other_models"]:
         scene = load_scene(name)
         problem, model = problem_from_scene(scene), scene.solver.model
         note(f"{name}: the reference, Richardson-extrapolated from {p['reference']} intervals ...")
         ref = reference_1d(problem, p["reference"], model)
-        for n in p["newton"]:
-            row = _measure(name, "newton", lambda pb, n: _newton_1d(pb, n, model), problem, n, p["repeats"],
-                           lambda out: error_1d(out[0], out[1], ref))
-            rows.append(row)
-            log(_format_row(row))
+        for method, fn in (("newton", lambda pb, n: _newton_1d(pb, n, model)),
+                           ("newton_extrapolated", _extrapolated_1d(model))):
+            for n in p["newton"]:
+                row = _measure(name, method, fn, problem, n, p["repeats"], lambda out: error_1d(out[0], out[1], ref))
+                rows.append(row)
+                log(_format_row(row))
     for name in TWO_D:
         problem = problem_from_scene(load_scene(name))
         note(f"{name}: the reference, Richardson-extrapolated from a {p['reference_2d']} grid ...")
         ref = reference_2d(problem, p["reference_2d"])
         runs = ([("newton", _newton_2d, g) for g in p["newton_2d"]]
+                + [("newton_extrapolated", lambda pb, g: _newton_2d(pb, g, extrapolate=True), g)
+                   for g in p["newton_2d"] if all(k % 4 == 0 for k in g)]
                 + [("newton_square_grid", _newton_2d, g) for g in p["square_2d"]]
                 + [("adi", _adi, g) for g in p["adi"]])
         for method, fn, grid in runs:
@@ -176,16 +197,25 @@ def run(quick: bool = False, log=print) -> dict:
                            lambda out: error_2d(out[0], out[1], ref))
             rows.append(row)
             log(_format_row(row))
-    return {"rows": rows, "checks": checks, "quick": quick, "accuracy_knob": accuracy_knob}
+    out = {"rows": rows, "checks": checks, "quick": quick, "accuracy_knob": accuracy_knob,
+           "load_average": [os.getloadavg()[0], None]}
+    if p["startup"]:
+        from .startup import measure
+
+        note("start-up costs, in fresh processes ...")
+        out["startup"] = measure(5, log=lambda *a, **k: None)
+    out["load_average"][1] = os.getloadavg()[0]
+    return out
 
 
-def _rtol_row(problem, rtol, ref) -> dict:
+def _rtol_row(problem, rtol, ref, extrapolate=False) -> dict:
     """solve(rtol=...): requested vs estimated vs true error, grid chosen, and time."""
     t0 = time.perf_counter()
-    sol = solve(problem, n=16, rtol=rtol)
+    sol = solve(problem, n=16, rtol=rtol, extrapolate=extrapolate)
     t = time.perf_counter() - t0
     true = error_1d(sol.y_over_H, {"u": sol.u_over_U, "w": sol.sqrtT_over_U, "nu": sol.nu}, ref)
-    return {"rtol": rtol, "estimated_error": sol.error, "true_error": true, "n": sol.n, "time_s": t}
+    return {"rtol": rtol, "extrapolate": extrapolate, "estimated_error": sol.error, "true_error": true, "n": sol.n,
+            "time_s": t}
 
 
 def _measure(scene, method, fn, problem, param, repeats, error_of):
@@ -223,6 +253,9 @@ def observed_order(rows) -> float | None:
 
 
 def analyse(result: dict) -> dict:
+    """Speed ratios of the default solver (the faster of plain and extrapolated Newton that
+    meets an error) to each baseline at matched errors, the default solver alone at each
+    error, and the observed orders of convergence."""
     rows = result["rows"]
     scenes = sorted({r["scene"] for r in rows})
     out = {"ratios": [], "orders": []}
@@ -232,22 +265,104 @@ def analyse(result: dict) -> dict:
             if r["scene"] == scene:
                 by_method.setdefault(r["method"], []).append(r)
         targets = TARGETS_2D if scene in TWO_D else TARGETS_1D
-        base = by_method.get("newton", [])
+        base = [r for m in DEFAULT_METHODS for r in by_method.get(m, [])]
         for method, mrows in by_method.items():
-            if method in ("newton", "picard"):
+            if method in ("newton", "newton_extrapolated", "picard"):
                 out["orders"].append({"scene": scene, "method": method, "order": observed_order(mrows)})
-            if method.startswith("newton") and method != "newton":
-                continue  # a variant of the default solver (e.g. the square 2-D grid), not a baseline
-            if method == "newton":
-                for target in targets:
-                    out["ratios"].append({"scene": scene, "baseline": "-", "error": target,
-                                          "newton_time_s": time_at_error(base, target), "ratio": None})
-                continue
+            if method.startswith("newton"):
+                continue  # the default solver and its variants (e.g. the square 2-D grid), not baselines
             for target in targets:
                 tb, tn = time_at_error(mrows, target), time_at_error(base, target)
                 out["ratios"].append({"scene": scene, "baseline": method, "error": target, "newton_time_s": tn,
                                       "baseline_time_s": tb, "ratio": tb / tn if tb and tn else None})
+        for target in targets:
+            out["ratios"].append({"scene": scene, "baseline": "-", "error": target,
+                                  "newton_time_s": time_at_error(base, target), "ratio": None,
+                                  "newton_time_s_plain": time_at_error(by_method.get("newton", []), target),
+                                  "newton_extrapolated_time_s": time_at_error(by_method.get("newton_extrapolated", []),
+                                                                              target)})
     return out
+
+
+def _ratio(analysis, scene, baseline, error):
+    for r in analysis["ratios"]:
+        if r["scene"] == scene and r["baseline"] == baseline and r["error"] == error:
+            return r
+    return None
+
+
+def _best_matched(analysis, scene, baseline, error):
+    """The ratio at ``error``; where the baseline does not reach it, at the finest error both reach."""
+    r = _ratio(analysis, scene, baseline, error)
+    if r is not None and r["ratio"] is not None:
+        return r["ratio"], error
+    for e in sorted({x["error"] for x in analysis["ratios"] if x["scene"] == scene and x["error"] > error}):
+        r = _ratio(analysis, scene, baseline, e)
+        if r is not None and r["ratio"] is not None:
+            return r["ratio"], e
+    return None, None
+
+
+def targets(result: dict, analysis: dict) -> list[dict]:
+    """Every target of the performance issue with its measured number: {target, measured,
+    reached (True, False or None when not measured), score (≥ 1 where reached, for the picture)}."""
+    out = []
+
+    def add(target, measured, value, limit, at_most=True, unit=""):
+        if value is None:
+            out.append({"target": target, "measured": measured or "not reached", "reached": False, "score": None})
+            return
+        reached = value <= limit if at_most else value >= limit
+        out.append({"target": target, "measured": measured or f"{value:.3g}{unit}", "reached": bool(reached),
+                    "score": (limit / value if at_most else value / limit) if value else None})
+
+    scenes = {r["scene"] for r in result["rows"]}
+    for scene in ONE_D:
+        if scene not in scenes:
+            continue
+        t6 = _ratio(analysis, scene, "-", 1e-6)["newton_time_s"]
+        add(f"{scene}: error 1e-6 in ≤ 5 ms", f"{t6 * 1e3:.1f} ms" if t6 else None, t6, 5e-3)
+        ratio, at = _best_matched(analysis, scene, "solve_bvp", 1e-6)
+        add(f"{scene}: ≥ 10× faster than solve_bvp at 1e-6",
+            f"{ratio:.1f}× (at {at:.0e})" if ratio else None, ratio if at == 1e-6 else None, 10.0, at_most=False)
+        ratio, at = _best_matched(analysis, scene, "picard", 1e-6)
+        add(f"{scene}: ≥ 30× faster than Picard at matched error",
+            f"{ratio:.1f}× (at {at:.0e}{', Picard does not reach 1e-6' if at != 1e-6 else ''})" if ratio else None,
+            ratio, 30.0, at_most=False)
+        t8 = _ratio(analysis, scene, "-", 1e-8)["newton_time_s"]
+        add(f"{scene}: error 1e-8 in ≤ 20 ms", f"{t8 * 1e3:.1f} ms" if t8 else None, t8, 20e-3)
+    for scene in OTHER_MODELS_1D:
+        if scene in scenes:
+            t6 = _ratio(analysis, scene, "-", 1e-6)["newton_time_s"]
+            add(f"{scene}: error 1e-6 in ≤ 50 ms", f"{t6 * 1e3:.1f} ms" if t6 else None, t6, 50e-3)
+    for scene in TWO_D:
+        if scene in scenes:
+            t4 = _ratio(analysis, scene, "-", 1e-4)["newton_time_s"]
+            add(f"{scene}: error 1e-4 in ≤ 0.5 s", f"{t4:.2f} s" if t4 else None, t4, 0.5)
+            r = _ratio(analysis, scene, "adi", 1e-3)
+            add(f"{scene}: ≥ 100× faster than ADI at 1e-3", f"{r['ratio']:.0f}×" if r and r["ratio"] else None,
+                r["ratio"] if r else None, 100.0, at_most=False)
+    if result.get("startup"):
+        st = result["startup"]["median_s"]
+        for name, limit, label in (("import granulex", 0.3, "import granulex ≤ 0.3 s"),
+                                   ("granulex run (CLI, end to end)", 0.8, "granulex run symmetric_couette ≤ 0.8 s"),
+                                   ("import granulex + first solve", 1.0, "first solve in a fresh process ≤ 1 s")):
+            add(label, f"{st[name]:.2f} s", st[name], limit)
+    peaks = [r["peak_mb"] for r in result["rows"] if r["method"] in DEFAULT_METHODS and r["scene"] not in TWO_D
+             and r["converged"] and isinstance(r["n"], int) and r["n"] <= 1024 and r["peak_mb"] is not None]
+    if peaks:
+        add("peak memory of any 1-D solve at n ≤ 1024 ≤ 50 MB", f"{max(peaks):.1f} MB", max(peaks), 50.0)
+    return out
+
+
+def targets_markdown(rows: list[dict], result: dict) -> str:
+    load = result.get("load_average") or [None, None]
+    lines = ["| target | measured | reached |", "| --- | --- | --- |"]
+    lines += [f"| {t['target']} | {t['measured']} | {'yes' if t['reached'] else 'no'} |" for t in rows]
+    if load[0] is not None:
+        lines += ["", f"Load average (1 min) at the start and end of the run: {load[0]:.2f}, "
+                      f"{load[1]:.2f} (2 cores)."]
+    return "\n".join(lines) + "\n"
 
 
 def _fmt(x, spec, unit=""):
@@ -257,7 +372,10 @@ def _fmt(x, spec, unit=""):
 def report_markdown(result: dict, analysis: dict) -> str:
     lines = ["# Work–precision benchmark", "",
              f"{'Quick' if result['quick'] else 'Full'} run; error = max over u/U, √T/U, ν of the max-norm error "
-             "against the reference (Richardson extrapolation of the finest default solutions).", "",
+             "against the reference (the extrapolated default solution on the finest grid, Newton to near "
+             "round-off). The default solver (Newton) at an error is the faster of `newton` (the second-order "
+             "scheme) and `newton_extrapolated` (its Richardson-extrapolated output) that meets it.", "",
+             "## Targets of the performance issue", "", targets_markdown(targets(result, analysis), result),
              "## Speed ratio of the default solver (Newton) to each baseline at matched error", "",
              "| scene | baseline | error | Newton time | baseline time | ratio |", "|---|---|---|---|---|---|"]
     for r in analysis["ratios"]:
@@ -265,19 +383,25 @@ def report_markdown(result: dict, analysis: dict) -> str:
             continue
         lines.append(f"| {r['scene']} | {r['baseline']} | {r['error']:.0e} | {_fmt(r['newton_time_s'], '.4f', ' s')} | "
                      f"{_fmt(r['baseline_time_s'], '.4f', ' s')} | {_fmt(r['ratio'], '.1f', '×')} |")
-    lines += ["", "Default solver alone:", "", "| scene | error | time |", "|---|---|---|"]
+    lines += ["", "Default solver alone:", "", "| scene | error | plain | extrapolated | best |", "|---|---|---|---|---|"]
     for r in analysis["ratios"]:
         if r["baseline"] == "-":
-            lines.append(f"| {r['scene']} | {r['error']:.0e} | {_fmt(r['newton_time_s'], '.4f', ' s')} |")
+            lines.append(f"| {r['scene']} | {r['error']:.0e} | {_fmt(r.get('newton_time_s_plain', r.get('newton_time_s')), '.4f', ' s')} | "
+                         f"{_fmt(r.get('newton_extrapolated_time_s'), '.4f', ' s')} | {_fmt(r['newton_time_s'], '.4f', ' s')} |")
     lines += ["", "## Observed order of convergence (least-squares slope of log error vs log n)", "",
               "| scene | method | order |", "|---|---|---|"]
     for r in analysis["orders"]:
         lines.append(f"| {r['scene']} | {r['method']} | {_fmt(r['order'], '.2f')} |")
     lines += ["", f"## Accuracy knob: solve(scene, rtol=...) on {ONE_D[0]}", "",
-              "| requested rtol | estimated error | true error | grid n | time (s) |", "|---|---|---|---|---|"]
+              "| requested rtol | extrapolated | estimated error | true error | grid n | time (s) |",
+              "|---|---|---|---|---|---|"]
     for r in result["accuracy_knob"]:
-        lines.append(f"| {r['rtol']:.0e} | {r['estimated_error']:.2e} | {r['true_error']:.2e} | {r['n']} | "
-                     f"{r['time_s']:.4f} |")
+        lines.append(f"| {r['rtol']:.0e} | {'yes' if r.get('extrapolate') else 'no'} | {r['estimated_error']:.2e} | "
+                     f"{r['true_error']:.2e} | {r['n']} | {r['time_s']:.4f} |")
+    if result.get("startup"):
+        from .startup import report_markdown as startup_markdown
+
+        lines += ["", "## Start-up (fresh processes)", "", startup_markdown(result["startup"])]
     if result.get("checks"):
         lines += ["", "## Reference check", ""]
         for scene, c in result["checks"].items():
@@ -328,25 +452,33 @@ def figures(result: dict, out: Path):
     _save(fig, out / "work_precision.png")
     fig, axes = plt.subplots(1, len(scenes), figsize=(4.2 * len(scenes), 3.8), squeeze=False)
     for ax, scene in zip(axes[0], scenes):
-        for method in ("newton", "picard"):
-            pts = sorted((r["n"], r["error"]) for r in rows if r["scene"] == scene and r["method"] == method)
+        for method in ("newton", "newton_extrapolated", "picard"):
+            pts = sorted((np.prod(r["n"]) ** (1.0 / np.size(r["n"])), r["error"]) for r in rows
+                         if r["scene"] == scene and r["method"] == method)
             if pts:
                 ax.loglog(*zip(*pts), "o-", label=method)
         ns = np.array([8.0, 1024.0])
         ax.loglog(ns, 0.5 * (ns / 8.0) ** -2, "k:", label="slope −2")
+        ax.loglog(ns, 0.05 * (ns / 8.0) ** -4, "k--", lw=0.7, label="slope −4")
         _decorate(ax, "grid intervals n", scene)
     _save(fig, out / "order.png")
-    knob = result["accuracy_knob"]
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(8.4, 3.6))
-    req = [r["rtol"] for r in knob]
-    a1.loglog(req, [r["estimated_error"] for r in knob], "o-", label="estimated (Richardson)")
-    a1.loglog(req, [r["true_error"] for r in knob], "s-", label="true (vs reference)")
+    for extrapolate, style in ((False, "-"), (True, "--")):
+        knob = [r for r in result["accuracy_knob"] if bool(r.get("extrapolate")) == extrapolate]
+        if not knob:
+            continue
+        req = [r["rtol"] for r in knob]
+        tag = " (extrapolated)" if extrapolate else ""
+        a1.loglog(req, [r["estimated_error"] for r in knob], "o" + style, label="estimated" + tag)
+        a1.loglog(req, [r["true_error"] for r in knob], "s" + style, label="true" + tag)
+        a2.loglog(req, [r["time_s"] for r in knob], "o" + style, label="extrapolated" if extrapolate else "plain")
+    req = sorted({r["rtol"] for r in result["accuracy_knob"]})
     a1.loglog(req, req, "k:", label="requested")
     a1.set_xlabel("requested rtol")
     a1.set_ylabel("achieved error")
     a1.legend(fontsize=7)
     a1.grid(alpha=0.3, which="both")
-    a2.loglog(req, [r["time_s"] for r in knob], "o-")
+    a2.legend(fontsize=7)
     a2.set_xlabel("requested rtol")
     a2.set_ylabel("wall time [s]")
     a2.grid(alpha=0.3, which="both")
@@ -354,6 +486,22 @@ def figures(result: dict, out: Path):
     fig.tight_layout()
     fig.savefig(out / "accuracy_knob.png", dpi=120)
     plt.close(fig)
+    target_rows = targets(result, analyse(result))
+    if target_rows:
+        fig, ax = plt.subplots(figsize=(11.0, 0.32 * len(target_rows) + 1.2))
+        scores = [t["score"] for t in target_rows if t["score"]] or [1.0]
+        ax.set_xlim(5e-3, 60.0 * max(max(scores), 1.0))
+        ys = np.arange(len(target_rows))[::-1]
+        for y, t in zip(ys, target_rows):
+            score = t["score"] if t["score"] else 1e-2
+            ax.barh(y, score, color="tab:green" if t["reached"] else "tab:red", left=0)
+            ax.text(max(score, 1e-2) * 1.1, y, t["measured"], va="center", fontsize=7)
+        ax.axvline(1.0, color="k", lw=0.8)
+        ax.set_xscale("log")
+        ax.set_yticks(ys, [t["target"] for t in target_rows], fontsize=7)
+        ax.set_xlabel("measured / target (≥ 1: reached)")
+        ax.set_title("targets of the performance issue, one run", fontsize=9)
+        _save(fig, out / "targets.png")
 
 
 def bench(quick: bool, out_dir) -> int:
@@ -362,11 +510,15 @@ def bench(quick: bool, out_dir) -> int:
     result = run(quick)
     analysis = analyse(result)
     (out / "work_precision.json").write_text(json.dumps(result["rows"], indent=1))
-    (out / "work_precision_analysis.json").write_text(json.dumps(
-        {**analysis, "checks": result["checks"], "accuracy_knob": result["accuracy_knob"]}, indent=1))
     (out / "work_precision.md").write_text(report_markdown(result, analysis))
+    target_rows = targets(result, analysis)
+    (out / "targets.md").write_text(targets_markdown(target_rows, result))
+    (out / "work_precision_analysis.json").write_text(json.dumps(
+        {**analysis, "checks": result["checks"], "accuracy_knob": result["accuracy_knob"], "targets": target_rows,
+         "startup": result.get("startup"), "load_average": result.get("load_average")}, indent=1))
     figures(result, out)
-    print(f"wrote {out / 'work_precision.json'}, {out / 'work_precision.md'}, {out / 'work_precision.png'}, "
-          f"{out / 'order.png'}")
+    print(targets_markdown(target_rows, result))
+    print(f"wrote {out / 'work_precision.json'}, {out / 'work_precision.md'}, {out / 'targets.md'}, "
+          f"{out / 'work_precision.png'}, {out / 'order.png'}, {out / 'targets.png'}")
     return 0
 

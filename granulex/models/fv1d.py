@@ -26,6 +26,9 @@ from .compiled import band_solver
 from .planes import ImposedPlanes, check_planes
 
 
+COLOURS_TIMES_UNKNOWNS = 24_000  # the size of one batched complex-step evaluation of the residual
+
+
 class FV1DModel(DiscreteModel):
     """The shared layout; a subclass gives its base fields (the first two are u and ℓ = ln T),
     which of them are logarithms, and its state, residual and outputs. Fields the evaluated
@@ -107,9 +110,14 @@ class FV1DModel(DiscreteModel):
         """
         n_unknowns, band = z.size, self.band
         colours, (take_colour, take_row, put_row, put_col) = self._colouring(n_unknowns)
-        dz = np.zeros((colours.max() + 1, n_unknowns), dtype=complex)
+        n_colours = colours.max() + 1
+        dz = np.zeros((n_colours, n_unknowns), dtype=complex)
         dz[colours, np.arange(n_unknowns)] = 1j * COMPLEX_STEP
-        deriv = np.imag(self.residual(z[None, :] + dz)) / COMPLEX_STEP  # all colours at once
+        # all colours in one call on small grids; on large ones a few at a time, which bounds
+        # the memory of the batch's temporaries (a few MB) at no cost in speed there
+        chunk = max(1, min(n_colours, COLOURS_TIMES_UNKNOWNS // n_unknowns))
+        deriv = np.concatenate([np.imag(self.residual(z[None, :] + dz[k:k + chunk])) / COMPLEX_STEP
+                                for k in range(0, n_colours, chunk)])
         ab = np.zeros((2 * band + 1, n_unknowns))
         ab[put_row, put_col] = deriv[take_colour, take_row]
         return ab
