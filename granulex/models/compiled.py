@@ -24,6 +24,7 @@ import weakref
 
 import numpy as np
 
+from ..physics import eos
 from ..physics.boundaries import compiled_form_of
 from ._generated import fv1d_tables as tables
 
@@ -167,6 +168,25 @@ def kernel_parameters(model):
                         *(float(params[k]) for k in tables.PARAMETERS),
                         *walls[0][1], *walls[1][1], *side_params[0], *side_params[1]], dtype=float)
     return ints, doubles, len(effects)
+
+
+def volume_fraction(problem, p_over_T):
+    """ν from P/(ρ_s T): :func:`granulex.physics.eos.volume_fraction`, with the inversion in C
+    when the problem's closures have a compiled form (the same safeguarded Newton iteration;
+    a complex argument gets the same one-step correction, exact for complex steps)."""
+    index = None if native is None or python_kernels_requested() else tables.CLOSURES.get(
+        (qualified_name(problem.radial_distribution), qualified_name(problem.transport)))
+    if index is None:
+        return eos.volume_fraction(problem, p_over_T)
+    target = np.real(p_over_T)
+    if target.ndim > 1 and np.array_equal(target, np.broadcast_to(target[0], target.shape)):
+        target = target[0]  # a batch of complex-step perturbations shares one real state
+    target = np.ascontiguousarray(target, dtype=float)
+    nu, value, slope = np.empty_like(target), np.empty_like(target), np.empty_like(target)
+    native.invert(index, target, nu, value, slope)
+    if np.iscomplexobj(p_over_T):
+        return nu + (p_over_T - value) / slope
+    return nu
 
 
 def band_solver(ab, band: int):

@@ -32,9 +32,9 @@ from scipy.sparse.linalg import LinearOperator, gmres, spilu, splu
 from ..core.errors import SceneError
 from ..core.numerics import COMPLEX_STEP
 from ..physics.boundaries import ImposedPlane
-from ..physics.eos import volume_fraction
 from ..physics.state import State
 from .base import DiscreteModel, collect_extra_sources, profile_name, sign_changes
+from .compiled import volume_fraction
 
 N_COLOURS = 5  # (i + 3k) mod 5: nodes of one colour are ≥ 3 apart in the Manhattan metric
 STENCIL = ((0, 0), (1, 0), (-1, 0), (0, 1), (0, -1))

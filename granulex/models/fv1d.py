@@ -185,7 +185,10 @@ class FV1DModel(DiscreteModel):
         if self.problem.side_walls and "side_walls" in {e.name for e in self.effects}:
             nodes = self.fields(z)
             for name, wall in zip(("front", "rear"), self.problem.side_walls):  # z = +W/2, −W/2
-                for what, f in wall.switches(-nodes["u"], nodes["w"]).items():
+                switches = getattr(wall, "switches", None)  # a Wall (a mixture's boundary has its species')
+                if switches is None:
+                    continue
+                for what, f in switches(-nodes["u"], nodes["w"]).items():
                     out += [f"side wall {name!r}: {what}, {self.locate(j)}" for j in sign_changes(f)[:1]]
         return out
 

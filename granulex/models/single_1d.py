@@ -16,10 +16,9 @@ from typing import Any
 import numpy as np
 
 from ..core.errors import ClosureValidityWarning
-from ..physics.eos import volume_fraction
 from ..physics.state import FlowState1D
 from .base import collect_extra_sources
-from .compiled import compiled_kernel
+from .compiled import compiled_kernel, volume_fraction
 from .fv1d import FV1DModel
 from .fv_ops import nodal_shear_production
 from .planes import wall_ratios

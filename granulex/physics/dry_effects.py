@@ -60,7 +60,9 @@ class SideWalls(Effect):
         return problem.W is not None
 
     def contacts(self, s):
-        return [s.model.side_wall_contact(s, wall) for wall in s.problem.side_walls]
+        """(S, Q) of each side wall, once per state (the momentum and energy terms share them)."""
+        return s.memo("side_wall_contacts", lambda st: [st.model.side_wall_contact(st, wall)
+                                                         for wall in st.problem.side_walls])
 
     def tractions(self, s):
         return [S for S, _ in self.contacts(s)]

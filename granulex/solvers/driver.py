@@ -23,6 +23,7 @@ from .newton import newton_with_restarts, pseudo_transient
 from .richardson import extrapolation_error, richardson
 
 MAX_INTERVALS = 16384  # the finest grid solve_refined tries
+SEQUENCE_FROM = 16  # an extrapolated solve starts on the coarsest grid of at least this many intervals
 
 
 def model_class(name: str):
@@ -166,13 +167,22 @@ def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rt
         raise OptionError("grid", grid, "even numbers of intervals (the error estimate solves on half of each)"
                           if not extrapolate else "multiples of 4 of at least 8 intervals (the extrapolated "
                                                   "solution solves on a half and a quarter of each too)")
-    first = solve_problem(problem, tuple(g // factor for g in grid), tol, max_iter, model_cls=model_cls,
-                          continuation=continuation)
+    start = tuple(g // factor for g in grid)
+    if extrapolate:  # grid sequencing: Newton from a first guess is cheapest and surest on a coarse grid
+        while min(start) >= 2 * SEQUENCE_FROM and all(g % 2 == 0 for g in start):
+            start = tuple(g // 2 for g in start)
+    first = solve_problem(problem, start, tol, max_iter, model_cls=model_cls, continuation=continuation)
+    iterations = len(first[2]) - 1
+    path = first[3]
+    while first[0].grid != tuple(g // factor for g in grid):
+        first = solve_problem(problem, tuple(2 * g for g in first[0].grid), tol, max_iter,
+                              guess=(first[1], first[0]), model_cls=model_cls)
+        iterations += len(first[2]) - 1
     chain = [first]
     for k in range(levels - 2, 0, -1):
         chain.append(solve_problem(problem, tuple(g // 2**k for g in grid), tol, max_iter,
                                    guess=(chain[-1][1], chain[-1][0]), model_cls=model_cls))
-    iterations = sum(len(c[2]) - 1 for c in chain)
+        iterations += len(chain[-1][2]) - 1
     while True:
         fine = solve_problem(problem, grid, tol, max_iter, guess=(chain[-1][1], chain[-1][0]), model_cls=model_cls)
         chain.append(fine)
@@ -187,6 +197,6 @@ def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rt
         if rtol is None or max(err.values()) <= rtol or max(grid) >= MAX_INTERVALS:
             break
         chain, grid = chain[-(levels - 1):], tuple(2 * g for g in grid)
-    model, z, hist, path = fine
-    return Refined(model, z, hist, first[3] + path, err, iterations, estimate,
+    model, z, hist, fine_path = fine
+    return Refined(model, z, hist, path + fine_path, err, iterations, estimate,
                    coarse=chain[-2][:2] if extrapolate else None, kinks=kinks)

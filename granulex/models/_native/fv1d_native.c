@@ -557,6 +557,34 @@ static PyObject *py_band_solve(PyObject *self, PyObject *args)
     return PyLong_FromLong(info);
 }
 
+/* ν from P/(ρ_s T) at every entry of a buffer (the closure pair ``index``), with P/(ρ_s T)(ν)
+   and its slope there (for the complex-step correction of a perturbed argument) */
+static PyObject *py_invert(PyObject *self, PyObject *args)
+{
+    int index;
+    PyObject *to, *no, *vo, *so;
+    if (!PyArg_ParseTuple(args, "iOOOO", &index, &to, &no, &vo, &so)) return NULL;
+    if (index < 0 || index >= N_CLOSURES) { PyErr_SetString(PyExc_ValueError, "bad closure"); return NULL; }
+    Py_buffer tb, nb, vb, sb;
+    if (PyObject_GetBuffer(to, &tb, PyBUF_C_CONTIGUOUS) < 0) return NULL;
+    const Py_ssize_t m = tb.len / (Py_ssize_t)sizeof(double);
+    if (get_buffer(no, &nb, 1, m, sizeof(double), "nu") < 0) { PyBuffer_Release(&tb); return NULL; }
+    if (get_buffer(vo, &vb, 1, m, sizeof(double), "value") < 0) { PyBuffer_Release(&tb); PyBuffer_Release(&nb); return NULL; }
+    if (get_buffer(so, &sb, 1, m, sizeof(double), "slope") < 0) {
+        PyBuffer_Release(&tb); PyBuffer_Release(&nb); PyBuffer_Release(&vb); return NULL;
+    }
+    Plan p;
+    p.closure = index;
+    const double *t = (const double *)tb.buf;
+    double *nu = (double *)nb.buf, *val = (double *)vb.buf, *slope = (double *)sb.buf;
+    for (Py_ssize_t k = 0; k < m; k++) {
+        nu[k] = invert_eos(&p, t[k]);
+        EOS[index](nu[k], val + k, slope + k);
+    }
+    PyBuffer_Release(&tb); PyBuffer_Release(&nb); PyBuffer_Release(&vb); PyBuffer_Release(&sb);
+    Py_RETURN_NONE;
+}
+
 static PyObject *py_wall(PyObject *self, PyObject *args)
 {
     int kind;
@@ -592,6 +620,7 @@ static PyMethodDef methods[] = {
     {"budget", py_budget, METH_VARARGS, "budget(plan, z, out): r Q at the two walls, then each effect's energy integral"},
     {"nodes", py_nodes, METH_VARARGS, "nodes(plan, z, out): T, sqrt T, P and nu at the nodes into out (4 x (n+1))"},
     {"band_solve", py_band_solve, METH_VARARGS, "band_solve(ab, band, b): b <- A^-1 b (band LU); 0 or the singular pivot"},
+    {"invert", py_invert, METH_VARARGS, "invert(index, p_over_T, nu, value, slope): the equation of state inverted"},
     {"wall", py_wall, METH_VARARGS, "wall(kind, v, w, parameters): S/N, d/dv, d/dw, Q/(N sqrt T), d/dv, d/dw"},
     {"closure", py_closure, METH_VARARGS, "closure(index, nu): G, G', Pt, Pt', eta, eta', kappa, kappa', nu(Pt)"},
     {NULL, NULL, 0, NULL}};
