@@ -46,7 +46,7 @@ def _run(args) -> int:
     scene = load_scene(args.scene)
     with warnings.catch_warnings(record=True) as caught:  # shown once, below, with the solution's own
         warnings.simplefilter("always")
-        sol = solve(scene, n=_points(args), rtol=rtol)
+        sol = solve(scene, n=_points(args), rtol=rtol, extrapolate=True if args.extrapolate else None)
     sol.write(out)
     walls = ", ".join(f"{w['name']} slip {w['slip_over_U']:+.4f} ({w['slip_m_per_s']:+.4g} m/s)" for w in sol.walls)
     print(f"{scene.title or args.scene}")
@@ -200,6 +200,8 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="solve a scene (bundled example name or TOML path)", epilog=EPILOG, **common)
     run.add_argument("scene")
     run.add_argument("--out", help="output directory (default granulex-out/NAME)")
+    run.add_argument("--extrapolate", action="store_true",
+                     help="Richardson-extrapolated output (fourth order where smooth; error estimated from a third grid)")
     run.add_argument("--rtol", type=float, help="target estimated discretisation error (grid refined to meet it; "
                                                 "exit 4 if the finest grid does not)")
     run.add_argument("--points", type=int, help="grid intervals, even, >= 8 (overrides solver.points)")
