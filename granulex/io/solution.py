@@ -147,7 +147,7 @@ class Solution:
         if refined.extrapolated:
             with warnings_module.catch_warnings():  # the coarse grid's validity notes are the fine one's
                 warnings_module.simplefilter("ignore")
-                out = extrapolated_summary(out, refined.coarse[0].summarise(refined.coarse[1]))
+                out = extrapolated_summary(out, refined.coarse[0].profiles(refined.coarse[1]))
         nu_all = np.asarray(out["extra"].get("nu_2d", out["nu"])).ravel()
         warnings = []
         j = int(np.argmax(nu_all))

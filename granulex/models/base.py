@@ -162,6 +162,11 @@ class DiscreteModel(abc.ABC):
     def summarise(self, z) -> dict:
         """Profiles, wall quantities, budget and mean loading of a converged state."""
 
+    def profiles(self, z) -> dict:
+        """What an extrapolation needs of a coarser grid's solution: the profiles, fields and
+        wall rows of :meth:`summarise` (by default all of it)."""
+        return self.summarise(z)
+
     def budget_terms(self, z) -> dict:
         """The signed terms of the fluctuation-energy budget of the state z (they sum to zero
         at a steady state): what the solver checks before it returns a state."""

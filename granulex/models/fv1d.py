@@ -250,14 +250,14 @@ class FV1DModel(DiscreteModel):
     # ------------------------------------------------------------------ guesses
     def shear_guess(self):
         """A first guess driven by the walls: u linear between 20% and 80% of the way from one
-        wall speed to the other, and a uniform T from a rough simple-shear balance (dense-limit
-        J, dissipation at least that of e_eff = 0.98). Returns (x/H, u, shear rate, T)."""
+        wall speed to the other, and a uniform T from the simple-shear balance at ν̄
+        (:func:`simple_shear_temperature`). Returns (x/H, u, shear rate, T)."""
         pb = self.problem
         xi = self.x / pb.H
         a, b = pb.wall_speeds
         u = a + (b - a) * (0.2 + 0.6 * xi)
         shear = max(abs(b - a), 1e-3) * 0.6 / pb.H
-        T0 = shear**2 * (1.0 + np.pi / 12.0) / (15.0 * max(1.0 - pb.e_eff, 0.02))
+        T0 = simple_shear_temperature(pb, shear)
         u, T0 = self.planes.guess(xi, u, float(np.clip(T0, 1e-3 * max(abs(b - a), 1e-3) ** 2, 0.25)))
         return xi, u, shear, T0
 
@@ -272,3 +272,18 @@ class FV1DModel(DiscreteModel):
                          "slip_over_U": -float(np.real(s.slip[i])), "stress_ratio": float(np.real(s.stress_ratio[i])),
                          "energy_flux": float(np.real(flux))})
         return rows
+
+
+def simple_shear_temperature(problem, shear: float) -> float:
+    """T of homogeneous simple shear at the mean volume fraction: shear production η γ̇²
+    balances the collisional dissipation γ (3.8), (3.10), so T = η̃ γ̇²/γ̃ with the problem's
+    own transport closure (η̃ = η/(ρ_s σ √T), γ̃ = γσ/(ρ_s T^{3/2})), dissipation at least that
+    of e_eff = 0.98. Without a single-species transport closure (a mixture's reference), the
+    dense-limit Jenkins–Richman value J γ̇²/(15(1 − e)) with J = 1 + π/12."""
+    e = min(problem.e_eff, 0.98)
+    closures = problem.closures
+    if "transport" in closures and "radial_distribution" in closures:
+        nu = problem.nu_bar
+        G = closures["radial_distribution"].G(nu)
+        return float(shear**2 * closures["transport"].viscosity(nu, G) / closures["transport"].dissipation(nu, G, e))
+    return shear**2 * (1.0 + np.pi / 12.0) / (15.0 * (1.0 - e))

@@ -136,6 +136,14 @@ class SingleSpecies1D(FV1DModel):
         out.update({f: np.real(s.fields[f]) for f in self.extra_fields})
         return out
 
+    def profiles(self, z) -> dict:
+        if self.kernel is None:  # an effect's report may need the sources the residual gathers
+            return super().profiles(z)
+        s = self.state(z)
+        reports = {eff.name: eff.report(s) for eff in self.effects}
+        return {"u": np.real(s.u), "w": np.real(s.w), "nu": np.real(s.nu), "P": np.real(s.P), "extra": {},
+                "walls": self.wall_rows(s), "effects": {k: v for k, v in reports.items() if v}}
+
     def summarise(self, z) -> dict:
         """Profiles, wall quantities, budget and mean loading of a converged state."""
         pb = self.problem

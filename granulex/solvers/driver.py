@@ -23,7 +23,7 @@ from .newton import newton_with_restarts, pseudo_transient
 from .richardson import extrapolation_error, richardson
 
 MAX_INTERVALS = 16384  # the finest grid solve_refined tries
-SEQUENCE_FROM = 16  # an extrapolated solve starts on the coarsest grid of at least this many intervals
+SEQUENCE_FROM = 32  # an extrapolated solve starts on a grid of 32-63 intervals (or n/4 when coarser)
 
 
 def model_class(name: str):
