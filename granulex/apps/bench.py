@@ -109,15 +109,17 @@ def _adi(problem, grid):
 # ------------------------------------------------------------------ references and errors
 def reference_1d(problem, n: int, model=None):
     """The extrapolated default solution on n (with n/2 and n/4), Newton converged to near
-    round-off (REFERENCE_TOLERANCE): its error is ~1e-11 where the solution is smooth and
-    ~1e-9 where it crosses a kink."""
-    x, f, _ = _newton_1d(problem, n, model, extrapolate=True, tol=REFERENCE_TOLERANCE)
-    return x, f
+    round-off (REFERENCE_TOLERANCE): ((x, fields), its own error estimate). Its error is
+    ~1e-11 where the solution is smooth and ~1e-9 where it crosses a kink."""
+    sol = solve(problem, n=n, model=model, extrapolate=True, tol=REFERENCE_TOLERANCE)
+    return (sol.y_over_H, {"u": sol.u_over_U, "w": sol.sqrtT_over_U, "nu": sol.nu}), sol.error
 
 
 def reference_2d(problem, grid: tuple):
-    (y, z), f, _ = _newton_2d(problem, grid, extrapolate=True)
-    return (y, z), f
+    sol = solve(problem, grid=grid, model="cross_section", extrapolate=True)
+    f = sol.fields_2d
+    return ((sol.y_over_H, f["z_over_W"]), {"u": f["u_over_U_2d"], "w": f["sqrtT_over_U_2d"], "nu": f["nu_2d"]}), \
+        sol.error
 
 
 def error_1d(x, fields, ref) -> float:
@@ -156,7 +158,7 @@ def run(quick: bool = False, log=print) -> dict:
     for name in p["scenes_1d"]:
         problem = problem_from_scene(load_scene(name))
         note(f"{name}: the reference, Richardson-extrapolated from {p['reference']} intervals ...")
-        ref = reference_1d(problem, p["reference"])
+        ref, ref_estimate = reference_1d(problem, p["reference"])
         methods = [("newton", _newton_1d, p["newton"]), ("newton_extrapolated", _extrapolated_1d(), p["newton"]),
                    ("picard", _picard, p["picard"]),
                    ("solve_bvp", _bvp("complex-step"), p["bvp"]), ("solve_bvp_fd_jacobian", _bvp(None), p["bvp"][:3])]
@@ -168,7 +170,8 @@ def run(quick: bool = False, log=print) -> dict:
         # the reference against a tight solve_bvp, independent of the default solver
         note(f"{name}: the reference against solve_bvp at tol = 1e-9 ...")
         x, f, ok = _bvp("complex-step")(problem, 1e-9)
-        checks[name] = {"reference_vs_tight_solve_bvp": error_1d(x, f, ref) if ok else None}
+        checks[name] = {"reference_vs_tight_solve_bvp": error_1d(x, f, ref) if ok else None,
+                        "reference_estimate": ref_estimate}
         if name == ONE_D[0]:
             accuracy_knob = [_rtol_row(problem, rtol, ref, extrapolate)
                              for extrapolate in (False, True) for rtol in steps(p["rtol"], f"{name}: solve(rtol)")]
@@ -176,7 +179,8 @@ def run(quick: bool = False, log=print) -> dict:
         scene = load_scene(name)
         problem, model = problem_from_scene(scene), scene.solver.model
         note(f"{name}: the reference, Richardson-extrapolated from {p['reference']} intervals ...")
-        ref = reference_1d(problem, p["reference"], model)
+        ref, ref_estimate = reference_1d(problem, p["reference"], model)
+        checks[name] = {"reference_estimate": ref_estimate}
         for method, fn in (("newton", lambda pb, n: _newton_1d(pb, n, model)),
                            ("newton_extrapolated", _extrapolated_1d(model))):
             for n in p["newton"]:
@@ -186,7 +190,8 @@ def run(quick: bool = False, log=print) -> dict:
     for name in TWO_D:
         problem = problem_from_scene(load_scene(name))
         note(f"{name}: the reference, Richardson-extrapolated from a {p['reference_2d']} grid ...")
-        ref = reference_2d(problem, p["reference_2d"])
+        ref, ref_estimate = reference_2d(problem, p["reference_2d"])
+        checks[name] = {"reference_estimate": ref_estimate}
         runs = ([("newton", _newton_2d, g) for g in p["newton_2d"]]
                 + [("newton_extrapolated", lambda pb, g: _newton_2d(pb, g, extrapolate=True), g)
                    for g in p["newton_2d"] if all(k % 4 == 0 for k in g)]
@@ -405,8 +410,9 @@ def report_markdown(result: dict, analysis: dict) -> str:
     if result.get("checks"):
         lines += ["", "## Reference check", ""]
         for scene, c in result["checks"].items():
-            lines.append(f"- {scene}: reference vs solve_bvp (tol 1e-9): "
-                         f"{_fmt(c['reference_vs_tight_solve_bvp'], '.2e')}")
+            bvp = (f"; against solve_bvp (tol 1e-9): {_fmt(c['reference_vs_tight_solve_bvp'], '.2e')}"
+                   if "reference_vs_tight_solve_bvp" in c else "")
+            lines.append(f"- {scene}: the reference's own error estimate {_fmt(c.get('reference_estimate'), '.2e')}{bvp}")
     lines += ["", "## All runs", "", "| scene | method | n or tol | error | time (s) | peak MB | converged |",
               "|---|---|---|---|---|---|---|"]
     for r in result["rows"]:

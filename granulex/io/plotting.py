@@ -20,18 +20,19 @@ def plot_solution(sol, path=None):
     axes = fig.subplots(2 if two_d else 1, 3, squeeze=False)
     y = sol.y_over_H
     U = sol.scales["U_m_per_s"]
-    labels = ("$u/U$", "$T^{1/2}/U$", r"$\nu$")
-    physical = ("$u$ [m/s]", "$T^{1/2}$ [m/s]", None)  # velocities also in m/s, on the top axis
+    # plain Unicode labels: matplotlib's mathtext parser alone costs ~0.15 s to set up
+    labels = ("u/U", "√T/U", "ν")
+    physical = ("u [m/s]", "√T [m/s]", None)  # velocities also in m/s, on the top axis
     for ax, data, label, top in zip(axes[0], (sol.u_over_U, sol.sqrtT_over_U, sol.nu), labels, physical):
-        prefix = {"$u/U$": "u_", r"$\nu$": "nu_"}.get(label)
+        prefix = {"u/U": "u_", "ν": "nu_"}.get(label)
         others = {name: profile for name, profile in sol.profiles.items() if prefix and name.startswith(prefix)}
-        ax.plot(data, y, "k-", label=label + (" (total)" if label == r"$\nu$" else " (solid)"))
+        ax.plot(data, y, "k-", label=label + (" (total)" if label == "ν" else " (solid)"))
         for name, profile in others.items():
             ax.plot(profile, y, "--", label=name)
         if others:
             ax.legend(fontsize=7)
         ax.set_xlabel(label + (" (side-wall average)" if two_d else ""))
-        ax.set_ylabel("$y/H$")
+        ax.set_ylabel("y/H")
         ax.grid(alpha=0.3)
         if top:
             ax.secondary_xaxis("top", functions=(lambda v: v * U, lambda v: v / U)).set_xlabel(top, fontsize=8)
@@ -40,8 +41,8 @@ def plot_solution(sol, path=None):
         for ax, key, label in zip(axes[1], ("u_over_U_2d", "sqrtT_over_U_2d", "nu_2d"), labels):
             cs = ax.contourf(f["z_over_W"], y, f[key], levels=20, cmap="viridis")
             fig.colorbar(cs, ax=ax, label=label)
-            ax.set_xlabel("$z/W$")
-            ax.set_ylabel("$y/H$")
+            ax.set_xlabel("z/W")
+            ax.set_ylabel("y/H")
     fig.suptitle(sol.title or "granulex solution", fontsize=10)
     if two_d:
         fig.tight_layout()
