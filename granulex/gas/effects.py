@@ -63,7 +63,7 @@ def _side_wall_gas_gradient(s, R_mu):
     """
     pb = s.problem
     gas = pb.part("gas")
-    k = side_wall_k(pb.W, s.nu, gas.drag.R_drag(s.nu), R_mu)
+    k = side_wall_k(pb.W, s.nu, drag_resistance(s), R_mu)
     traction = -R_mu * gas.mu_g(pb.H) * k * s.fields["u_g"] / pb.W  # mixture stress on the flow at each side wall
     return SimpleNamespace(k=k, traction=traction, force=2.0 * traction / pb.W)
 
@@ -92,11 +92,18 @@ def _gas_on_solid_at_walls(s):
     return tuple(nu / (1.0 - nu) * tau for nu, tau in zip((s.nu[..., 0], s.nu[..., -1]), gas_wall_stress(s)))
 
 
+def drag_resistance(s):
+    """R_drag(ν) of the scene's drag closure, once per state (several effects read it)."""
+    return s.memo("R_drag", lambda st: st.problem.part("gas").drag.R_drag(st.nu))
+
+
 def beta(s):
-    """β σ/(ρ_s U) = 18 µ̃ ν (1 − ν)² R_drag(ν) (after Eq. 4.3)."""
-    pb = s.problem
-    gas = pb.part("gas")
-    return 18.0 * gas.mu_g(pb.H) * s.nu * (1.0 - s.nu) ** 2 * gas.drag.R_drag(s.nu)
+    """β σ/(ρ_s U) = 18 µ̃ ν (1 − ν)² R_drag(ν) (after Eq. 4.3), once per state."""
+    def compute(st):
+        pb = st.problem
+        return 18.0 * pb.part("gas").mu_g(pb.H) * st.nu * (1.0 - st.nu) ** 2 * drag_resistance(st)
+
+    return s.memo("beta", compute)
 
 
 def _Re_T(s):
@@ -251,7 +258,7 @@ class RelativeMotionProduction(GasEffect):
 
     def energy(self, s):
         pb, gas = s.problem, s.problem.part("gas")
-        S_star = gas.relative_motion_production.S_star(s.nu, s.G, gas.drag.R_drag(s.nu))
+        S_star = gas.relative_motion_production.S_star(s.nu, s.G, drag_resistance(s))
         rate = 162.0 * gas.mu_g(pb.H) ** 2 * s.nu * (1.0 - s.nu) ** 2 * S_star * (s.fields["u_g"] - s.u) ** 2 / s.w
         return {"relative_motion_production": rate}
 
