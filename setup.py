@@ -2,10 +2,19 @@
 
 Everything else is declared in pyproject.toml. The extension is optional: without a C
 compiler granulex installs all the same and the models evaluate their Python residuals with
-complex-step Jacobians (a solution's provenance says which kernel it used).
+complex-step Jacobians (a solution's provenance says which kernel it used). The extension
+records the SHA-256 of the sources it was built from, so a source checkout whose generated
+kernels changed since is not served by a stale build (granulex.models.compiled).
 """
+
+import hashlib
+from pathlib import Path
 
 from setuptools import Extension, setup
 
-setup(ext_modules=[Extension("granulex.models._fv1d_native", sources=["granulex/models/_native/fv1d_native.c"],
-                             depends=["granulex/models/_generated/fv1d_kernels.h"], optional=True)])
+SOURCES = ["granulex/models/_native/fv1d_native.c", "granulex/models/_generated/fv1d_kernels.h"]
+HERE = Path(__file__).resolve().parent
+digest = hashlib.sha256(b"".join((HERE / f).read_bytes() for f in SOURCES)).hexdigest()
+
+setup(ext_modules=[Extension("granulex.models._fv1d_native", sources=SOURCES[:1], depends=SOURCES[1:],
+                             define_macros=[("SOURCES_SHA256", f'"{digest}"')], optional=True)])

@@ -28,12 +28,57 @@ from ..physics import eos
 from ..physics.boundaries import compiled_form_of
 from ._generated import fv1d_tables as tables
 
-try:
-    from . import _fv1d_native as native
-except ImportError as err:  # not built (no compiler at install time, or a source checkout)
-    native, NATIVE_MISSING = None, f"the compiled extension granulex.models._fv1d_native is not built ({err})"
-else:
-    NATIVE_MISSING = ""
+SOURCES = ("_native/fv1d_native.c", "_generated/fv1d_kernels.h")  # relative to this package, as in setup.py
+
+
+def _installed_extension():
+    """The extension of the installed granulex, for a source checkout imported first (e.g.
+    ``python -m pytest`` from the repository root, beside an installed copy), or None."""
+    import importlib.util
+    from importlib.metadata import PackageNotFoundError, distribution
+
+    try:
+        files = distribution("granulex").files or []
+    except PackageNotFoundError:
+        return None
+    for f in files:
+        if f.name.startswith("_fv1d_native.") and f.parent.name == "models":
+            spec = importlib.util.spec_from_file_location(f"{__package__}._fv1d_native", f.locate())
+            if spec is None:
+                return None
+            module = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(module)
+            return module
+    return None
+
+
+def _sources_digest():
+    """SHA-256 of the extension's sources beside this file (a source checkout), or None."""
+    import hashlib
+    from pathlib import Path
+
+    here = Path(__file__).resolve().parent
+    paths = [here / f for f in SOURCES]
+    if not all(p.is_file() for p in paths):
+        return None  # an installed wheel: its extension was built from its own sources
+    return hashlib.sha256(b"".join(p.read_bytes() for p in paths)).hexdigest()
+
+
+def _load_native():
+    try:
+        from . import _fv1d_native as module
+    except ImportError as err:  # not built here: a source checkout, or no compiler at install time
+        module = _installed_extension()
+        if module is None:
+            return None, f"the compiled extension granulex.models._fv1d_native is not built ({err})"
+    digest = _sources_digest()
+    if digest is not None and getattr(module, "SOURCES_SHA256", None) != digest:
+        return None, ("the compiled extension was built from other kernel sources than these (rebuild it: "
+                      "pip install .)")
+    return module, ""
+
+
+native, NATIVE_MISSING = _load_native()
 
 ENVIRONMENT = "GRANULEX_KERNELS"  # "python": always the Python residual and complex-step Jacobian
 N_WALL_PARAMETERS = 6

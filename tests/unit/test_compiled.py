@@ -14,8 +14,9 @@ from granulex.models.single_1d import SingleSpecies1D
 from granulex.physics.boundaries import compiled_form_of
 from tests.conftest import example_dict, scene_from
 
-native = pytest.importorskip("granulex.models._fv1d_native", reason="the compiled extension is not built (no C "
-                                                                    "compiler at install time)")
+native = compiled.native
+if native is None:
+    pytest.skip(f"no compiled kernels: {compiled.NATIVE_MISSING}", allow_module_level=True)
 
 
 def _variants():

@@ -628,4 +628,17 @@ static PyMethodDef methods[] = {
 static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_fv1d_native",
                                     "Compiled residual and Jacobian of the 1-D single-species model.", -1, methods};
 
-PyMODINIT_FUNC PyInit__fv1d_native(void) { return PyModule_Create(&module); }
+#ifndef SOURCES_SHA256
+#define SOURCES_SHA256 "unknown"
+#endif
+
+PyMODINIT_FUNC PyInit__fv1d_native(void)
+{
+    PyObject *m = PyModule_Create(&module);
+    /* the SHA-256 of this file and the generated header it was built from (setup.py) */
+    if (m && PyModule_AddStringConstant(m, "SOURCES_SHA256", SOURCES_SHA256) < 0) {
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
+}
