@@ -32,23 +32,26 @@ SOURCES = ("_native/fv1d_native.c", "_generated/fv1d_kernels.h")  # relative to 
 
 
 def _installed_extension():
-    """The extension of the installed granulex, for a source checkout imported first (e.g.
-    ``python -m pytest`` from the repository root, beside an installed copy), or None."""
+    """The extension of an installed granulex elsewhere on sys.path, for a source checkout
+    imported first (``python -m pytest`` from the repository root beside an installed copy,
+    as CI runs), or None."""
+    import importlib.machinery
     import importlib.util
-    from importlib.metadata import PackageNotFoundError, distribution
+    import sys
+    from pathlib import Path
 
-    try:
-        files = distribution("granulex").files or []
-    except PackageNotFoundError:
-        return None
-    for f in files:
-        if f.name.startswith("_fv1d_native.") and f.parent.name == "models":
-            spec = importlib.util.spec_from_file_location(f"{__package__}._fv1d_native", f.locate())
-            if spec is None:
-                return None
-            module = importlib.util.module_from_spec(spec)
-            spec.loader.exec_module(module)
-            return module
+    here = Path(__file__).resolve().parent
+    for entry in sys.path:
+        folder = (Path(entry or ".") / "granulex" / "models").resolve()
+        if folder == here:
+            continue
+        for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+            candidate = folder / f"_fv1d_native{suffix}"
+            if candidate.is_file():
+                spec = importlib.util.spec_from_file_location(f"{__package__}._fv1d_native", candidate)
+                module = importlib.util.module_from_spec(spec)
+                spec.loader.exec_module(module)
+                return module
     return None
 
 

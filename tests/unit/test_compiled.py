@@ -205,3 +205,12 @@ def test_a_wall_subclass_that_changes_the_fluxes_loses_the_compiled_form():
 def test_a_gas_scene_says_why_it_uses_the_python_residual():
     sol = granulex.solve("gas_fig4_5", n=16)
     assert "complex-step Jacobian" in sol.provenance["method"] and "u_g" in sol.provenance["method"]
+
+
+def test_a_build_from_other_kernel_sources_is_not_used(monkeypatch):
+    """A checkout whose generated kernels changed since the extension was built falls back."""
+    monkeypatch.setattr(compiled, "_sources_digest", lambda: "0" * 64)
+    module, why = compiled._load_native()
+    assert module is None and "built from other kernel sources" in why
+    monkeypatch.undo()
+    assert compiled._load_native()[0] is not None
