@@ -388,11 +388,13 @@ def report_markdown(result: dict, analysis: dict) -> str:
             continue
         lines.append(f"| {r['scene']} | {r['baseline']} | {r['error']:.0e} | {_fmt(r['newton_time_s'], '.4f', ' s')} | "
                      f"{_fmt(r['baseline_time_s'], '.4f', ' s')} | {_fmt(r['ratio'], '.1f', '×')} |")
-    lines += ["", "Default solver alone:", "", "| scene | error | plain | extrapolated | best |", "|---|---|---|---|---|"]
+    lines += ["", "Default solver alone:", "", "| scene | error | plain | extrapolated | best |",
+              "|---|---|---|---|---|"]
     for r in analysis["ratios"]:
         if r["baseline"] == "-":
-            lines.append(f"| {r['scene']} | {r['error']:.0e} | {_fmt(r.get('newton_time_s_plain', r.get('newton_time_s')), '.4f', ' s')} | "
-                         f"{_fmt(r.get('newton_extrapolated_time_s'), '.4f', ' s')} | {_fmt(r['newton_time_s'], '.4f', ' s')} |")
+            plain, ext = r.get("newton_time_s_plain", r.get("newton_time_s")), r.get("newton_extrapolated_time_s")
+            lines.append(f"| {r['scene']} | {r['error']:.0e} | {_fmt(plain, '.4f', ' s')} | {_fmt(ext, '.4f', ' s')} | "
+                         f"{_fmt(r['newton_time_s'], '.4f', ' s')} |")
     lines += ["", "## Observed order of convergence (least-squares slope of log error vs log n)", "",
               "| scene | method | order |", "|---|---|---|"]
     for r in analysis["orders"]:
@@ -412,7 +414,8 @@ def report_markdown(result: dict, analysis: dict) -> str:
         for scene, c in result["checks"].items():
             bvp = (f"; against solve_bvp (tol 1e-9): {_fmt(c['reference_vs_tight_solve_bvp'], '.2e')}"
                    if "reference_vs_tight_solve_bvp" in c else "")
-            lines.append(f"- {scene}: the reference's own error estimate {_fmt(c.get('reference_estimate'), '.2e')}{bvp}")
+            own = _fmt(c.get("reference_estimate"), ".2e")
+            lines.append(f"- {scene}: the reference's own error estimate {own}{bvp}")
     lines += ["", "## All runs", "", "| scene | method | n or tol | error | time (s) | peak MB | converged |",
               "|---|---|---|---|---|---|---|"]
     for r in result["rows"]:

@@ -6,8 +6,8 @@ continuation from an easier problem, then any registered rescue strategy that ap
 or the strategy ``solver.continuation`` names. The first guess of a model is its own, seeded
 by the solution of its :attr:`~granulex.models.base.DiscreteModel.warm_start` model and
 taken along its homotopies (:func:`first_guess`). :func:`solve_refined` doubles the grid
-until the Richardson estimate meets ``rtol``, and extrapolates on request. Nothing here knows a particular model or
-physics pack.
+until the Richardson estimate meets ``rtol``, and extrapolates on request. Nothing here
+knows a particular model or physics pack.
 """
 
 from __future__ import annotations
