@@ -348,11 +348,11 @@ def targets(result: dict, analysis: dict) -> list[dict]:
             add(f"{scene}: ≥ 100× faster than ADI at 1e-3", f"{r['ratio']:.0f}×" if r and r["ratio"] else None,
                 r["ratio"] if r else None, 100.0, at_most=False)
     if result.get("startup"):
-        st = result["startup"]["median_s"]
+        st, cpu = result["startup"]["median_s"], result["startup"].get("cpu_median_s", {})
         for name, limit, label in (("import granulex", 0.3, "import granulex ≤ 0.3 s"),
                                    ("granulex run (CLI, end to end)", 0.8, "granulex run symmetric_couette ≤ 0.8 s"),
                                    ("import granulex + first solve", 1.0, "first solve in a fresh process ≤ 1 s")):
-            add(label, f"{st[name]:.2f} s", st[name], limit)
+            add(label, f"{st[name]:.2f} s" + (f" (CPU {cpu[name]:.2f} s)" if name in cpu else ""), st[name], limit)
     peaks = [r["peak_mb"] for r in result["rows"] if r["method"] in DEFAULT_METHODS and r["scene"] not in TWO_D
              and r["converged"] and isinstance(r["n"], int) and r["n"] <= 1024 and r["peak_mb"] is not None]
     if peaks:
