@@ -155,6 +155,7 @@ def plan(quick: bool) -> dict:
 def run(quick: bool = False, log=print) -> dict:
     p = plan(quick)
     rows, checks, accuracy_knob = [], {}, []
+    load_at_start = os.getloadavg()[0]
     for name in p["scenes_1d"]:
         problem = problem_from_scene(load_scene(name))
         note(f"{name}: the reference, Richardson-extrapolated from {p['reference']} intervals ...")
@@ -203,7 +204,7 @@ def run(quick: bool = False, log=print) -> dict:
             rows.append(row)
             log(_format_row(row))
     out = {"rows": rows, "checks": checks, "quick": quick, "accuracy_knob": accuracy_knob,
-           "load_average": [os.getloadavg()[0], None]}
+           "load_average": [load_at_start, None]}
     if p["startup"]:
         from .startup import measure
 
