@@ -182,13 +182,14 @@ def test_rtol_refines_until_the_estimate_meets_it(fig32_dict):
 
 def test_continuation_reaches_a_scene_newton_cannot_start(fig32_dict):
     # strongly dissipative grains: Newton from the default guess stagnates; continuation
-    # from weakly dissipative grains reaches the scene and records its path
+    # from weakly dissipative grains reaches the scene and records its path (e = 0.75: since
+    # the first guess takes T from the simple-shear balance, Newton starts e = 0.8 by itself)
     from granulex.io.convert import problem_from_scene
     from granulex.models.single_1d import SingleSpecies1D
     from granulex.solvers.driver import make_attempt, strategy
     from granulex.solvers.newton import newton
 
-    fig32_dict["particles"]["restitution"] = 0.8
+    fig32_dict["particles"]["restitution"] = 0.75
     problem = problem_from_scene(scene_from(fig32_dict))
     model = SingleSpecies1D(problem, 64)
     with pytest.raises(ConvergenceError):
