@@ -21,7 +21,7 @@ from granulex.core import units
 from granulex.core.errors import SceneError
 from granulex.core.numerics import cmin, csign
 from granulex.core.tables import check_keys
-from granulex.physics.boundaries import Wall
+from granulex.physics.boundaries import Wall, compiled_form_of
 from granulex.physics.phases import SolidPhase
 
 from . import wall_quadrature
@@ -200,6 +200,11 @@ class BumpyFrictionlessWall(_Bumps):
         return (bumpy_kernels.energy_flux_dv(v, w, self.sin_theta, e),
                 bumpy_kernels.energy_flux_dw(v, w, self.sin_theta, e))
 
+    def compiled_form(self):
+        if self.flux_model != "expansion":  # the kernels are the closed forms (2.20)-(2.21)
+            return None
+        return "bumpy_cylinders", (self.sin_theta, self.restitution)
+
     def max_stress_ratio(self) -> tuple[float, float]:
         """Eq. (2.22): (S/N)_max = √(3/(2π))(θ csc θ − cos θ)/sin θ, at v/√T = √3/sin θ."""
         return float(np.sqrt(3.0 / (2.0 * np.pi)) * self._a / self.sin_theta), float(np.sqrt(3.0) / self.sin_theta)
@@ -351,6 +356,11 @@ class SphereBumpsWall(_Bumps):
         return (sphere_kernels.energy_flux_dv(v, w, self.sin_theta, e),
                 sphere_kernels.energy_flux_dw(v, w, self.sin_theta, e))
 
+    def compiled_form(self):
+        if self.flux_model != "expansion":  # the kernels are the closed forms (2.24)-(2.25)
+            return None
+        return "bumpy_spheres", (self.sin_theta, self.restitution)
+
     def describe(self):
         extra = {"geometry": "spheres", "arrangement": self.arrangement}
         if self.ordered:
@@ -427,6 +437,15 @@ class FlatFrictionalWall(Wall):
         sticking = np.sqrt(1.5) * (self.friction / self.mu_bar0) * xi
         return csign(v) * cmin(csign(v) * sticking, self.friction + 0.0 * v)
 
+    def switches(self, v, w):
+        if self.friction == 0.0:
+            return {}
+        sticking = np.sqrt(1.5) * (self.friction / self.mu_bar0) * v / (np.sqrt(2.0) * w)
+        x = v**2 / (3.0 * w**2)
+        return {"sticking to sliding contacts (2.88)": csign(v) * sticking - self.friction,
+                "the friction flux saturates (2.89)": (np.pi / 2.0) ** 1.5 * self.friction * (x - 1.0)
+                - SQRT_2_PI * 7.0 / 3.0 * self.friction**2}
+
     def friction_coefficient_flux(self, v, w):
         """φ_F of Eq. (2.89): the friction flux Q_F in units of N√T of the flat contact."""
         mu = self.friction
@@ -442,6 +461,11 @@ class FlatFrictionalWall(Wall):
     def energy_flux(self, v, w):
         inelastic = -(1.0 - self.restitution**2) * SQRT_2_PI
         return (self.friction_flux(v, w) + inelastic) / self.normal_stress_factor(v, w)
+
+    def compiled_form(self):
+        if self.friction == 0.0:
+            return "flat_frictionless", (self.restitution,)
+        return "flat", (self.restitution, self.friction, self.mu_bar0)
 
     def describe(self):
         return {"type": self.name, "reference": self.reference, "restitution": self.restitution,
@@ -520,6 +544,21 @@ class SuperposedWall(Wall):
         if self.frictional:
             q = q + self.friction_part.friction_flux(v, w)
         return q / self.bumps.normal_stress_factor(v, w)
+
+    def switches(self, v, w):
+        return self.friction_part.switches(v, w) if self.frictional else {}
+
+    def compiled_form(self):
+        bumps = compiled_form_of(self.bumps)
+        if bumps is None or not self.frictional:
+            return bumps
+        if bumps[0] != "bumpy_cylinders":  # the kernels superpose friction on cylinders only
+            return None
+        friction = compiled_form_of(self.friction_part)
+        if friction is None or friction[0] != "flat":
+            return None
+        e_flat, mu, mu_bar0 = friction[1]
+        return f"bumpy_cylinders_friction_{self.rule}", (*bumps[1], e_flat, mu, mu_bar0)
 
     def describe(self):
         out = self.bumps.describe()

@@ -9,7 +9,9 @@ r-weighted constraints (3.32)-(3.34)) and the imposed planes of Fig. 3.11
 (granulex.models.planes) are part of the layout, so every 1-D model has them.
 
 The Jacobian is exact to round-off: complex-step differentiation with 3 × (number of
-fields) colours, evaluated together along a batch axis, in LAPACK band storage.
+fields) colours, evaluated together along a batch axis, in LAPACK band storage (a model with
+compiled kernels, granulex.models.compiled, computes it analytically instead), and solved by
+banded LU.
 """
 
 from __future__ import annotations
@@ -18,11 +20,13 @@ from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
-from scipy.linalg import solve_banded
-
 from ..core.numerics import COMPLEX_STEP
-from .base import DiscreteModel
+from .base import DiscreteModel, sign_changes
+from .compiled import band_solver
 from .planes import ImposedPlanes, check_planes
+
+
+COLOURS_TIMES_UNKNOWNS = 24_000  # the size of one batched complex-step evaluation of the residual
 
 
 class FV1DModel(DiscreteModel):
@@ -89,10 +93,11 @@ class FV1DModel(DiscreteModel):
     def locate(self, index: int) -> str:
         return f"x/H = {self.x[index] / self.problem.H:.2f}"
 
-    @property
+    @cached_property
     def log_unknowns(self):
         mask = np.zeros((self.n + 1, self.nf), dtype=bool)
         mask[:, [self.field_names.index(f) for f in self.log_fields]] = True
+        mask.flags.writeable = False
         return mask.ravel()
 
     # ------------------------------------------------------------------ Jacobian
@@ -105,9 +110,14 @@ class FV1DModel(DiscreteModel):
         """
         n_unknowns, band = z.size, self.band
         colours, (take_colour, take_row, put_row, put_col) = self._colouring(n_unknowns)
-        dz = np.zeros((colours.max() + 1, n_unknowns), dtype=complex)
+        n_colours = colours.max() + 1
+        dz = np.zeros((n_colours, n_unknowns), dtype=complex)
         dz[colours, np.arange(n_unknowns)] = 1j * COMPLEX_STEP
-        deriv = np.imag(self.residual(z[None, :] + dz)) / COMPLEX_STEP  # all colours at once
+        # all colours in one call on small grids; on large ones a few at a time, which bounds
+        # the memory of the batch's temporaries (a few MB) at no cost in speed there
+        chunk = max(1, min(n_colours, COLOURS_TIMES_UNKNOWNS // n_unknowns))
+        deriv = np.concatenate([np.imag(self.residual(z[None, :] + dz[k:k + chunk])) / COMPLEX_STEP
+                                for k in range(0, n_colours, chunk)])
         ab = np.zeros((2 * band + 1, n_unknowns))
         ab[put_row, put_col] = deriv[take_colour, take_row]
         return ab
@@ -132,7 +142,7 @@ class FV1DModel(DiscreteModel):
         ab = self.jacobian(z)
         if shift is not None:
             ab[self.band] += shift
-        return lambda rhs: solve_banded((self.band, self.band), ab, rhs)
+        return band_solver(ab, self.band)
 
     def mass(self, z):
         """Diagonal of ∂(scaled residual)/∂(dz/dt) of the transient balances: ρ du/dt in the
@@ -167,6 +177,20 @@ class FV1DModel(DiscreteModel):
         """(traction S, energy flux Q) of a side wall at rest on the flow, at every node: the
         slip is −u and N = P, so S = (S/N)(−u, w) P (3.27) and Q = (Q/(N√T))(−u, w) P w (3.28)."""
         return wall.stress_ratio(-s.u, s.w) * s.P, wall.energy_flux(-s.u, s.w) * s.P * s.w
+
+    def kinks(self, z) -> list[str]:
+        """The closures' kinks, and where a side wall's contact switches branch (its
+        :meth:`~granulex.physics.boundaries.Wall.switches` at slip −u)."""
+        out = super().kinks(z)
+        if self.problem.side_walls and "side_walls" in {e.name for e in self.effects}:
+            nodes = self.fields(z)
+            for name, wall in zip(("front", "rear"), self.problem.side_walls):  # z = +W/2, −W/2
+                switches = getattr(wall, "switches", None)  # a Wall (a mixture's boundary has its species')
+                if switches is None:
+                    continue
+                for what, f in switches(-nodes["u"], nodes["w"]).items():
+                    out += [f"side wall {name!r}: {what}, {self.locate(j)}" for j in sign_changes(f)[:1]]
+        return out
 
     def effect_momentum_terms(self, s, pressure_scale: float = 1.0):
         """The effects' streamwise force per unit volume, extra streamwise stress (at
@@ -226,14 +250,14 @@ class FV1DModel(DiscreteModel):
     # ------------------------------------------------------------------ guesses
     def shear_guess(self):
         """A first guess driven by the walls: u linear between 20% and 80% of the way from one
-        wall speed to the other, and a uniform T from a rough simple-shear balance (dense-limit
-        J, dissipation at least that of e_eff = 0.98). Returns (x/H, u, shear rate, T)."""
+        wall speed to the other, and a uniform T from the simple-shear balance at ν̄
+        (:func:`simple_shear_temperature`). Returns (x/H, u, shear rate, T)."""
         pb = self.problem
         xi = self.x / pb.H
         a, b = pb.wall_speeds
         u = a + (b - a) * (0.2 + 0.6 * xi)
         shear = max(abs(b - a), 1e-3) * 0.6 / pb.H
-        T0 = shear**2 * (1.0 + np.pi / 12.0) / (15.0 * max(1.0 - pb.e_eff, 0.02))
+        T0 = simple_shear_temperature(pb, shear)
         u, T0 = self.planes.guess(xi, u, float(np.clip(T0, 1e-3 * max(abs(b - a), 1e-3) ** 2, 0.25)))
         return xi, u, shear, T0
 
@@ -248,3 +272,18 @@ class FV1DModel(DiscreteModel):
                          "slip_over_U": -float(np.real(s.slip[i])), "stress_ratio": float(np.real(s.stress_ratio[i])),
                          "energy_flux": float(np.real(flux))})
         return rows
+
+
+def simple_shear_temperature(problem, shear: float) -> float:
+    """T of homogeneous simple shear at the mean volume fraction: shear production η γ̇²
+    balances the collisional dissipation γ (3.8), (3.10), so T = η̃ γ̇²/γ̃ with the problem's
+    own transport closure (η̃ = η/(ρ_s σ √T), γ̃ = γσ/(ρ_s T^{3/2})), dissipation at least that
+    of e_eff = 0.98. Without a single-species transport closure (a mixture's reference), the
+    dense-limit Jenkins–Richman value J γ̇²/(15(1 − e)) with J = 1 + π/12."""
+    e = min(problem.e_eff, 0.98)
+    closures = problem.closures
+    if "transport" in closures and "radial_distribution" in closures:
+        nu = problem.nu_bar
+        G = closures["radial_distribution"].G(nu)
+        return float(shear**2 * closures["transport"].viscosity(nu, G) / closures["transport"].dissipation(nu, G, e))
+    return shear**2 * (1.0 + np.pi / 12.0) / (15.0 * (1.0 - e))
