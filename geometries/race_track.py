@@ -12,7 +12,7 @@ from granulex.core.errors import SceneError
 from granulex.core.tables import check_keys, require
 from granulex.physics.geometry import Geometry
 
-KEYS = ("inner_radius", "outer_radius", "straight_length", "side_wall_gap", "sections")
+KEYS = ("type", "inner_radius", "outer_radius", "straight_length", "side_wall_gap", "sections")
 SECTION_KEYS = {"straight": ("type", "length"), "curve": ("type", "angle")}
 
 
@@ -38,6 +38,7 @@ class RaceTrack(Geometry):
     side_wall_gap: float | None = None
     name: ClassVar[str] = "race_track"
     wall_names: ClassVar[tuple[str, str]] = ("inner", "outer")
+    keys: ClassVar[tuple[str, ...]] = KEYS
 
     @property
     def metric(self) -> str:
@@ -73,7 +74,7 @@ class RaceTrack(Geometry):
 
     @classmethod
     def from_table(cls, t, prefix="geometry"):
-        check_keys(t, KEYS, prefix)
+        check_keys(t, cls.keys, prefix)
         Ri = units.quantity(f"{prefix}.inner_radius", require(t, "inner_radius", prefix), "[length]", positive=True)
         Ro = units.quantity(f"{prefix}.outer_radius", require(t, "outer_radius", prefix), "[length]", positive=True)
         if Ro.magnitude <= Ri.magnitude:
