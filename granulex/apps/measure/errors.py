@@ -372,7 +372,8 @@ def measured_moments(u_x, T, *, U_tr, pixel_noise=0.0, alpha=0.0, d_shear=0.0, G
     factor = {"single": collision_factor, "poisson": poisson_collision_factor,
               "none": lambda a: np.ones_like(np.asarray(a, dtype=float))}[collisions](alpha)
     T = np.asarray(T, dtype=float)
-    T_seen = T * factor + np.asarray(pixel_noise, dtype=float)
+    # (6.30) reaches 0 at α = 3, far outside its validity (α < 1): it is not let go negative
+    T_seen = T * np.maximum(factor, 0.0) + np.asarray(pixel_noise, dtype=float)
     # the covariance -k T² of (6.6) is averaged by collisions like T and untouched by pixel noise
     d_shear_seen = np.asarray(d_shear, dtype=float) * factor * np.sqrt(T / T_seen)
     if np.all(np.isinf(U_tr)):  # no tracking limit: nothing is lost

@@ -214,52 +214,62 @@ def figure_6_3(path, frames: int = 200, work=None, cases=None):
 
 # ------------------------------------------------------------------ Fig. 6.4
 def figure_6_4(path, frames: int = 200, work=None, cases=None):
-    """Fig. 6.4: T̃_xx/T_xx against α = f_coll Δt at y/H ≈ 0.5 and 0.8 (tracked, less the
-    measured pixel noise of the links) for collisions as a Poisson process at (7.9) and as
-    hard-sphere contacts, against (6.30) and its Poisson form."""
+    """Fig. 6.4: T̃_xx/T_xx against α = f_coll Δt at y/H ≈ 0.5 and 0.8, as the thesis measures it
+    (velocities from the true positions in two frames, p = 0, U_tr = ∞) for collisions as a
+    Poisson process at (7.9) and as hard-sphere contacts, and as the tracker measures the
+    hard-sphere sequences (less the links' measured pixel noise); against (6.30) and its
+    Poisson form."""
     from .studies import study_fig_6_4
 
     plt = _plt()
     if cases is None:
         with tempfile.TemporaryDirectory() as tmp:
             cases = study_fig_6_4(work or tmp, frames=frames, quiet=False)["fig_6_4"]
-    fig, ax = plt.subplots(figsize=(6.0, 4.2))
-    points = collision_points(cases)
-    styles = {("poisson", 0.5): ("s", "tab:blue"), ("poisson", 0.8): ("o", "tab:blue"),
-              ("contact", 0.5): ("^", "tab:red"), ("contact", 0.8): ("v", "tab:red")}
-    for (mode, yt), pts in points.items():
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    styles = {("poisson", "true", 0.5): ("s", "tab:blue", "none"), ("poisson", "true", 0.8): ("o", "tab:blue", "none"),
+              ("contact", "true", 0.5): ("^", "tab:red", "none"), ("contact", "true", 0.8): ("v", "tab:red", "none"),
+              ("contact", "tracked", 0.5): ("^", "tab:red", "tab:red"),
+              ("contact", "tracked", 0.8): ("v", "tab:red", "tab:red")}
+    for key, pts in collision_points(cases).items():
         pts = np.array(pts)
-        marker, colour = styles[(mode, yt)]
-        ax.errorbar(pts[:, 0], pts[:, 1], yerr=2 * pts[:, 2], fmt=marker, color=colour, ms=4, capsize=2,
-                    label=f"{mode}, y/H ≈ {yt:g}")
-    a = np.linspace(0.0, 2.5, 200)
+        marker, colour, face = styles[key]
+        mode, how, yt = key
+        ax.errorbar(pts[:, 0], pts[:, 1], yerr=2 * pts[:, 2], fmt=marker, color=colour, mfc=face, ms=5, capsize=2,
+                    label=f"{mode}, {'true positions' if how == 'true' else 'tracked'}, y/H ≈ {yt:g}")
+    a = np.linspace(0.0, 3.0, 200)
     ax.plot(a, E.collision_factor(a), "k-", label="(6.30): 1 - α/3")
     ax.plot(a, E.poisson_collision_factor(a), "k--", label="every collision counted: 2(α - 1 + e^-α)/α²")
     ax.axvline(1.0, color="0.6", ls=":", lw=0.8)
     ax.set_xlabel("α = f_coll/F (counted in the sequence)")
     ax.set_ylabel("$\\tilde T_{xx}/T_{xx}$")
+    ax.set_ylim(0.0, 1.2)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=6.5)
+    ax.legend(fontsize=6)
     _save(fig, path, "Fig. 6.4 conditions: the cell of Fig. 6.2, d/p = 34, L_tr = 0.45 d, F/F0 = 0.3-3 (±2 s.e.)")
     return cases
 
 
 def collision_points(cases: dict, y_targets=(0.5, 0.8)) -> dict:
-    """{(mode, y): [(α counted, T̃/T, s.e.)]}: in the strip nearest each y, the tracked T̃_xx less
-    the measured noise of the links' displacements, over the true T_xx of the strip."""
+    """{(mode, "true" | "tracked", y): [(α, T̃/T, s.e.)]} in the strip nearest each y: α counted
+    in the sequence; "true": the variance of the velocities from true positions over that of the
+    instantaneous ones (s.e. by batch means); "tracked": the tracker's T̃_xx less the links'
+    measured pixel noise, over the true T_xx."""
     out = {}
     for case in cases.values():
         mode = case["settings"]["collisions"]
         F = case["settings"]["frame_rate_per_s"]
-        s, t = case["strips"], case["truth"]
-        y = _arr(s["y_over_H"])
+        t, moved = case["truth"], case["true_displacements"]
+        y = _arr(moved["y_over_H"])
         for yt in y_targets:
             k = int(np.nanargmin(np.abs(y - yt)))
-            T_true = s["T_xx_true"][k]
-            noise = case["links"]["pixel_theory_over_U2"] * case["links"]["effective_pixel_ratio"] ** 2
             alpha = float(np.interp(y[k], t["y_over_H"], t["f_coll_per_s"])) / F
-            out.setdefault((mode, yt), []).append((alpha, (s["T_xx_tracked"][k] - noise) / T_true,
-                                                   s["T_xx_se"][k] / T_true))
+            out.setdefault((mode, "true", yt), []).append((alpha, moved["ratio"][k], moved["ratio_se"][k]))
+            if "strips" in case:
+                s = case["strips"]
+                T_true = s["T_xx_true"][k]
+                noise = case["links"]["pixel_theory_over_U2"] * case["links"]["effective_pixel_ratio"] ** 2
+                out.setdefault((mode, "tracked", yt), []).append((alpha, (s["T_xx_tracked"][k] - noise) / T_true,
+                                                                  s["T_xx_se"][k] / T_true))
     return out
 
 

@@ -26,11 +26,11 @@ import numpy as np
 
 from ...core.tables import with_changes
 from . import errors as E
-from .camera import Camera, measure_solution
+from .camera import Camera, measure_solution, strip_edges
 from .profile import FlowProfile
 from .synth import synthesize
 from .track import track
-from .validate import compare_detections, compare_links, compare_strips, truth_profile
+from .validate import compare_detections, compare_links, compare_strips, truth_displacements, truth_profile
 
 FIG66 = {"example": "rectilinear_fig3_2", "set": {"flow.mean_volume_fraction": 0.3}}  # U = 0.8 m/s as bundled
 FIG62 = {"example": "tracking_fig6_2", "set": {}}
@@ -49,8 +49,9 @@ def flow(spec: dict, points: int = 64) -> FlowProfile:
 
 def run_case(profile: FlowProfile, folder, *, frames: int, diameter_px: float, F_over_F0: float, tracking_limit: float,
              collisions: str = "contact", refine: str = "fit", seed: int = 1, reuse: bool = True,
-             quiet: bool = True) -> dict:
-    """Synthesize, track and compare one case; returns a JSON-able record."""
+             quiet: bool = True, tracked: bool = True) -> dict:
+    """Synthesize, track and compare one case; returns a JSON-able record. With ``tracked``
+    False only the truth is analysed (the true displacements of Fig. 6.4's design)."""
     folder = Path(folder)
     frames_dir, track_dir = folder / "frames", folder / f"track_{refine}_L{tracking_limit:g}"
     F = F_over_F0 * profile.F0
@@ -61,20 +62,32 @@ def run_case(profile: FlowProfile, folder, *, frames: int, diameter_px: float, F
     if fresh:
         synthesize(profile, frames_dir, frames=frames, frame_rate=f"{F!r} / s", diameter_px=diameter_px, seed=seed,
                    collisions=collisions, quiet=quiet)
+    H = profile.H
+    truth = truth_profile(frames_dir)
+    U2 = profile.U**2
+    edges = strip_edges(truth, profile.diameter) / H  # one diameter wide, as the tracker's
+    moved = truth_displacements(frames_dir, edges, lambda y: float(truth.at(y)[0]))
+    record = {"settings": settings, "folder": str(folder),
+              "collision_rate": {"counted_alpha": float(np.mean(truth.f_coll)) / F,
+                                 "theory_alpha_7_9": float(np.mean(profile.collision_frequency(truth.y_over_H * H))) / F},
+              "truth": {"y_over_H": truth.y_over_H.tolist(), "u_over_U": truth.u_over_U.tolist(),
+                        "T_over_U2": (truth.sqrtT_over_U**2).tolist(), "f_coll_per_s": truth.f_coll.tolist()},
+              "true_displacements": {"y_over_H": (0.5 * (edges[1:] + edges[:-1])).tolist(), "n": moved["n"],
+                                     "T_instant_over_U2": [x / U2 for x in moved["T_instant"]],
+                                     "T_displacement_over_U2": [x / U2 for x in moved["T_displacement"]],
+                                     "ratio": moved["ratio"], "ratio_se": moved["ratio_se"]}}
+    if not tracked:
+        return record
     if fresh or not (track_dir / "strips.csv").is_file():
         track(frames_dir, track_dir, diameter_px=diameter_px, tracking_limit=tracking_limit, refine=refine, quiet=quiet)
-    H = profile.H
     det = compare_detections(track_dir / "tracks.csv", frames_dir / "truth.csv", diameter_px)
     links = compare_links(track_dir / "tracks.csv", frames_dir / "truth.csv", diameter_px, lambda y: y / H)
     p = profile.diameter / diameter_px
-    truth = truth_profile(frames_dir)
     camera = Camera(F, p, tracking_limit, effective_pixel=links.effective_pixel_ratio * p)
     predicted = measure_solution(truth, camera)
     comparison = compare_strips(track_dir, predicted)
-    theory_alpha = float(np.mean(profile.collision_frequency(truth.y_over_H * H))) / F
     # per strip, the variance of the tracked and of the true displacements of the same links
     scale = (p * F / profile.U) ** 2
-    edges = np.append(predicted.columns["y_low_over_H"], predicted.columns["y_high_over_H"][-1])
     j = np.searchsorted(edges, links.y_over_H, side="right") - 1
     by_strip = {"n": [], "T_tracked": [], "T_true": []}
     for k in range(len(edges) - 1):
@@ -82,7 +95,7 @@ def run_case(profile: FlowProfile, folder, *, frames: int, diameter_px: float, F
         by_strip["n"].append(int(m.sum()))
         by_strip["T_tracked"].append(float(np.var(links.tracked[m, 0]) * scale) if m.sum() > 2 else None)
         by_strip["T_true"].append(float(np.var(links.true[m, 0]) * scale) if m.sum() > 2 else None)
-    return {"settings": settings, "folder": str(folder),
+    return {**record,
             "detection": {"rate": det.detection_rate, "unoccluded": det.unoccluded, "centre_error_rms_px":
                           det.centre_error_rms_px, "centre_error_max_px": det.centre_error_max_px,
                           "false_per_frame": det.false_per_frame, "false": det.false_detections,
@@ -91,13 +104,10 @@ def run_case(profile: FlowProfile, folder, *, frames: int, diameter_px: float, F
             "links": {"count": int(len(links.tracked)), "wrong": links.wrong, "noise_px": links.noise_px,
                       "effective_pixel_ratio": links.effective_pixel_ratio, "by_strip": by_strip,
                       "pixel_theory_over_U2": float(E.pixel_temperature_error(p, F)) / profile.U**2},
-            "collision_rate": {"counted_alpha": float(np.mean(truth.f_coll)) / F, "theory_alpha_7_9": theory_alpha},
             "strips": {k: [None if not np.isfinite(x) else float(x) for x in v] for k, v in comparison.columns.items()},
             "solution": {k: [float(x) for x in v] for k, v in measure_solution(profile, camera).columns.items()
                          if k in ("y_over_H", "u_x_true_over_U", "T_xx_true_over_U2", "u_x_measured_over_U",
                                   "T_xx_measured_over_U2")},
-            "truth": {"y_over_H": truth.y_over_H.tolist(), "u_over_U": truth.u_over_U.tolist(),
-                      "T_over_U2": (truth.sqrtT_over_U**2).tolist(), "f_coll_per_s": truth.f_coll.tolist()},
             "agreement": {"u_x": comparison.agreement("u_x"), "T_xx": comparison.agreement("T_xx")}}
 
 
@@ -145,15 +155,17 @@ def study_fig_6_3(out, frames: int = 200, quiet: bool = True) -> dict:
 
 
 def study_fig_6_4(out, frames: int = 200, quiet: bool = True) -> dict:
-    """Collisions: the cell of Fig. 6.2 at F/F₀ = 0.3 … 3 (α = f_coll/F from 2 to 0.2 at the
-    centre), collisions as a Poisson process at (7.9) and as hard-sphere contacts, L_tr = 0.45 d."""
+    """Collisions: the cell of Fig. 6.2 at F/F₀ = 0.3 … 3 (α = f_coll/F from 3 to 0.3), L_tr =
+    0.45 d. Hard-sphere contacts are tracked; a Poisson process at (7.9) (points that overlap,
+    which a tracker by proximity cannot follow: docs/measurement.md) is measured as the
+    thesis's simulations do, from the true positions in two frames (p = 0, U_tr = ∞)."""
     prof = flow(FIG62)
     cases = {}
     for mode in ("poisson", "contact"):
         for F in (0.3, 0.5, 0.8, 1.3, 2.0, 3.0):
             cases[f"{mode} F/F0={F:g}"] = run_case(prof, Path(out) / f"fig_6_4_{mode}_F{F:g}", frames=frames,
                                                    diameter_px=34.0, F_over_F0=F, tracking_limit=0.45,
-                                                   collisions=mode, quiet=quiet)
+                                                   collisions=mode, quiet=quiet, tracked=mode == "contact")
     return {"fig_6_4": cases}
 
 

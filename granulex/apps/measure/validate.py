@@ -237,3 +237,51 @@ def compare_links(tracks_csv, truth_csv, diameter_px: float, height_over_H=None,
     ys = np.asarray(ys)
     return LinkComparison(np.asarray(tracked).reshape(-1, 2), np.asarray(true).reshape(-1, 2),
                           height_over_H(ys) if height_over_H else ys, wrong)
+
+
+def truth_displacements(frames_dir, edges_over_H, mean_u=None, batches: int = 10) -> dict:
+    """The measurement the thesis's simulations of Fig. 6.4 make: the velocity of every sphere
+    from its true positions in two consecutive frames (p = 0, U_tr = ∞), pooled by strip of its
+    mean height, beside the variance of the true instantaneous velocities in the strip; and
+    their ratio with its standard error by batch means (``batches`` runs of frames). With
+    ``mean_u`` (y [m] -> u_x [m/s]) the velocities are taken about the local mean, so that the
+    spread of u_x across a strip (6.35), which collisions do not blur, is left out.
+    Returns lists per strip: "n", "T_instant", "T_displacement" [(m/s)²], "ratio", "ratio_se"."""
+    folder = Path(frames_dir)
+    cam = camera_of(folder)
+    F, H, n_frames = cam["frame_rate_per_s"], cam["H_m"], cam["frames"]
+    edges = np.asarray(edges_over_H, dtype=float) * H
+    n_strips = len(edges) - 1
+    # per batch and strip: n, Σv, Σv² of displacements; n, Σv, Σv² of instantaneous velocities
+    sums = np.zeros((batches, n_strips, 6))
+    last = {}
+    with open(folder / "truth.csv", newline="") as fh:
+        for r in csv.DictReader(fh):
+            k, i = int(r["frame"]), int(r["id"])
+            x, y, vx = float(r["x_m"]), float(r["y_m"]), float(r["vx_m_per_s"])
+            vx -= mean_u(y) if mean_u else 0.0
+            b = min(k * batches // max(n_frames, 1), batches - 1)
+            j = int(np.searchsorted(edges, y, side="right")) - 1
+            if 0 <= j < n_strips:
+                sums[b, j, 3:] += (1.0, vx, vx * vx)
+            prev = last.get(i)
+            last[i] = (k, x, y)
+            if prev is None or prev[0] != k - 1 or abs(x - prev[1]) > 0.25 * H:  # no wrap in x
+                continue
+            ym = 0.5 * (y + prev[2])
+            v = (x - prev[1]) * F - (mean_u(ym) if mean_u else 0.0)
+            j = int(np.searchsorted(edges, ym, side="right")) - 1
+            if 0 <= j < n_strips:
+                sums[b, j, :3] += (1.0, v, v * v)
+
+    def variance(s):
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return (s[..., 2] - s[..., 1] ** 2 / s[..., 0]) / (s[..., 0] - 1)
+
+    total = sums.sum(axis=0)
+    T_disp, T_inst = variance(total[:, :3]), variance(total[:, 3:])
+    per_batch = variance(sums[..., :3]) / variance(sums[..., 3:])
+    with np.errstate(invalid="ignore"):
+        se = np.nanstd(per_batch, axis=0, ddof=1) / np.sqrt(np.sum(np.isfinite(per_batch), axis=0))
+    return {"n": total[:, 0].tolist(), "T_instant": T_inst.tolist(), "T_displacement": T_disp.tolist(),
+            "ratio": (T_disp / T_inst).tolist(), "ratio_se": se.tolist()}
