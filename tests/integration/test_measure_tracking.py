@@ -209,3 +209,19 @@ def test_cli_synth_and_track_show_progress(tmp_path, capsys):
                  str(tmp_path / "t")]) == 0
     captured = capsys.readouterr()
     assert "track" in captured.err and "against truth.csv" in captured.out
+
+
+def test_poisson_collisions_happen_at_the_rate_7_9(tmp_path):
+    """collisions='poisson' draws collisions at f_coll (7.9) at each sphere's position: the
+    counted collisions per sphere and frame are α = f_coll/F within 4 Poisson standard errors;
+    images=False writes the truth alone."""
+    from granulex.apps.measure.profile import FlowProfile
+
+    prof = FlowProfile.load("rectilinear_fig3_2", points=32)
+    synthesize(prof, tmp_path, frames=30, collisions="poisson", images=False, quiet=True)
+    assert not list(tmp_path.glob("*.png"))
+    with open(tmp_path / "truth.csv") as fh:
+        rows = [r for r in csv.DictReader(fh) if r["frame"] != "0"]
+    counts = np.array([int(r["collisions"]) for r in rows])
+    expected = prof.collision_frequency(np.array([float(r["y_m"]) for r in rows])) / 1000.0
+    assert abs(counts.sum() - expected.sum()) < 4 * math.sqrt(expected.sum())

@@ -58,12 +58,13 @@ def run_case(profile: FlowProfile, folder, *, frames: int, diameter_px: float, F
     settings = {"frames": frames, "diameter_px": diameter_px, "F_over_F0": F_over_F0, "frame_rate_per_s": F,
                 "tracking_limit": tracking_limit, "collisions": collisions, "refine": refine, "seed": seed}
     cam_path = frames_dir / "camera.json"
-    fresh = not (reuse and cam_path.is_file() and _same_sequence(json.loads(cam_path.read_text()), settings))
+    fresh = not (reuse and cam_path.is_file() and _same_sequence(json.loads(cam_path.read_text()), settings)
+                 and (not tracked or (frames_dir / "frame_00000.png").is_file()))
     if fresh:
         synthesize(profile, frames_dir, frames=frames, frame_rate=f"{F!r} / s", diameter_px=diameter_px, seed=seed,
-                   collisions=collisions, quiet=quiet)
+                   collisions=collisions, quiet=quiet, images=tracked)
     H = profile.H
-    truth = truth_profile(frames_dir)
+    truth = truth_profile(frames_dir, population="unoccluded" if tracked else "window")
     U2 = profile.U**2
     edges = strip_edges(truth, profile.diameter) / H  # one diameter wide, as the tracker's
     moved = truth_displacements(frames_dir, edges, lambda y: float(truth.at(y)[0]))

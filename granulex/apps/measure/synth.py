@@ -359,14 +359,17 @@ TRUTH_COLUMNS = ("frame", "t_s", "id", "x_px", "y_px", "z_over_d", "x_m", "y_m",
 def synthesize(source, out_dir, *, frames: int, frame_rate="1000/s", pixel_size=None, diameter_px: float | None = None,
                width_px: int | None = None, noise: float = 3.0, blur: float = 0.6, seed: int = 1,
                collisions: str = "contact",
-               diameter=None, lighting: Lighting = Lighting(), points: int | None = None, quiet: bool = False) -> dict:
+               diameter=None, lighting: Lighting = Lighting(), points: int | None = None, quiet: bool = False,
+               images: bool = True) -> dict:
     """Render ``frames`` frames of ``source`` to ``out_dir`` (see the module docstring).
 
     ``pixel_size`` (a length, e.g. "0.0588 mm") or ``diameter_px`` (pixels per sphere
     diameter; default 34, Fig. 6.1); ``frame_rate`` (e.g. "1000/s"); ``noise`` grey levels
     rms; ``blur`` the optics' Gaussian σ in pixels; ``collisions`` "contact", "poisson" or
     "none" (see :class:`SolutionSource`); ``diameter`` (a length) is
-    needed for a trajectory CSV. Returns the camera description written to camera.json.
+    needed for a trajectory CSV; ``images`` False writes the truth alone (no frames, and no
+    visible fractions: nothing is marked unoccluded), for studies of the motion itself. Returns
+    the camera description written to camera.json.
     """
     from PIL import Image
 
@@ -427,8 +430,11 @@ def synthesize(source, out_dir, *, frames: int, frame_rate="1000/s", pixel_size=
             cols, rows = spec.to_pixels(pos[:, 0], pos[:, 1])
             near = (cols > -R - 1) & (cols < spec.width + R) & (rows > -R - 1) & (rows < spec.height + R)
             cols, rows, zd = cols[near], rows[near], pos[near, 2] / d
-            img, visible = render(cols, rows, zd, R, spec, lighting, rng)
-            Image.fromarray(img).save(out / f"frame_{k:05d}.png")
+            if images:
+                img, visible = render(cols, rows, zd, R, spec, lighting, rng)
+                Image.fromarray(img).save(out / f"frame_{k:05d}.png")
+            else:
+                visible = np.zeros(len(cols))
             inside = (cols - R >= -0.5) & (cols + R <= spec.width - 0.5) & (rows - R >= -0.5) & \
                      (rows + R <= spec.height - 0.5)
             unocc = inside & (visible >= 0.99) & (zd <= 1.5)

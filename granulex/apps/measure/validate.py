@@ -130,9 +130,10 @@ def camera_of(frames_dir) -> dict:
     return json.loads((Path(frames_dir) / "camera.json").read_text())
 
 
-def truth_profile(frames_dir, bins_per_diameter: int = 4):
+def truth_profile(frames_dir, bins_per_diameter: int = 4, population: str = "unoccluded"):
     """The flow a synthetic sequence really has, from its truth.csv: u_x(y) and T_xx(y) of the
-    unoccluded spheres (those the tracker is after) in bins of d/``bins_per_diameter``, the
+    unoccluded spheres (those the tracker is after; ``population`` "window": every sphere
+    within a diameter of the window, for a sequence drawn without images) in bins of d/``bins_per_diameter``, the
     collision frequency counted in the sequence (collisions per sphere and frame × F, all
     spheres), and ν(y) of the flow it was drawn from (flow/). The error theory applied to this
     profile predicts what the tracker should measure; the synthetic flow itself departs from
@@ -148,7 +149,7 @@ def truth_profile(frames_dir, bins_per_diameter: int = 4):
         for r in csv.DictReader(fh):
             y.append(float(r["y_m"]))
             vx.append(float(r["vx_m_per_s"]))
-            unocc.append(r["unoccluded"] == "1")
+            unocc.append(r["unoccluded"] == "1" if population == "unoccluded" else float(r["z_over_d"]) <= 1.5)
             coll.append(int(r["collisions"]))
             frame.append(int(r["frame"]))
     y, vx, unocc, coll, frame = map(np.asarray, (y, vx, unocc, coll, frame))
