@@ -8,6 +8,7 @@ Core dependencies only: nothing here needs the measure extra.
 """
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -353,6 +354,27 @@ def test_combined_moments_against_the_whole_measurement_process():
     assert np.mean(keep) == pytest.approx(float(m.acceptance), abs=0.01)
     assert mx == pytest.approx(float(m.u_x), abs=0.02 * math.sqrt(T))
     assert Txx == pytest.approx(float(m.T_xx), rel=0.015)
+
+
+@pytest.mark.parametrize("window", ["circle", "rectangle"])
+def test_measured_moments_without_spread_is_the_limit_T_to_0(window):
+    """No spread left to measure (T = 0, or p = 0 and the collisions of (6.30) clamped at
+    α ≥ 3): a delta at u_x, kept whole if |u_x| ≤ U_tr, else lost with the kept ones at the
+    window's edge — the same as a vanishing T, without a warning or a NaN."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for u in (0.3, 0.7, -0.7):
+            sharp = E.measured_moments(u, 0.0, U_tr=0.5, d_shear=0.1, window=window)
+            clamped = E.measured_moments(u, 0.01, U_tr=0.5, alpha=3.5, d_shear=0.1, window=window)
+            near = E.measured_moments(u, 1e-9, U_tr=0.5, window=window)
+            for m in (sharp, clamped):
+                assert float(m.acceptance) == pytest.approx(float(near.acceptance), abs=1e-12)
+                assert float(m.u_x) == pytest.approx(float(near.u_x), abs=1e-4)
+                assert float(m.T_xx) == float(m.T_yy) == float(m.u_y) == 0.0
+        mixed = E.measured_moments(0.3, np.array([0.0064, 0.0]), U_tr=0.5, alpha=0.3, d_shear=0.05, window=window)
+        alone = E.measured_moments(0.3, 0.0064, U_tr=0.5, alpha=0.3, d_shear=0.05, window=window)
+    assert mixed.T_xx[0] == pytest.approx(float(alone.T_xx), rel=1e-12) and mixed.T_xx[1] == 0.0
+    assert mixed.u_y[0] == pytest.approx(float(alone.u_y), rel=1e-12)
 
 
 def test_closed_forms_6_8_to_6_12_are_rederived_by_sympy():

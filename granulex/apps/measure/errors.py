@@ -371,17 +371,31 @@ def measured_moments(u_x, T, *, U_tr, pixel_noise=0.0, alpha=0.0, d_shear=0.0, G
     """
     factor = {"single": collision_factor, "poisson": poisson_collision_factor,
               "none": lambda a: np.ones_like(np.asarray(a, dtype=float))}[collisions](alpha)
-    T = np.asarray(T, dtype=float)
     # (6.30) reaches 0 at α = 3, far outside its validity (α < 1): it is not let go negative
-    T_seen = T * np.maximum(factor, 0.0) + np.asarray(pixel_noise, dtype=float)
+    factor = np.maximum(factor, 0.0)
+    T_seen = np.asarray(T, dtype=float) * factor + np.asarray(pixel_noise, dtype=float)
+    u_x, T, T_seen, U_tr = np.broadcast_arrays(np.asarray(u_x, dtype=float), np.asarray(T, dtype=float), T_seen,
+                                               np.asarray(U_tr, dtype=float))
+    # a measured spread of zero (T = 0, or collisions blurring it away with p = 0) is the limit
+    # T → 0 of the window: every sphere moves at u_x, kept if |u_x| ≤ U_tr; otherwise the kept
+    # ones crowd at the window's edge, as circle_window finds in a tail
+    sharp = T_seen <= 0.0
+    T_win = np.where(sharp, 1.0, T_seen)
     # the covariance -k T² of (6.6) is averaged by collisions like T and untouched by pixel noise
-    d_shear_seen = np.asarray(d_shear, dtype=float) * factor * np.sqrt(T / T_seen)
+    d_shear_seen = np.asarray(d_shear, dtype=float) * factor * np.sqrt(np.where(sharp, 0.0, T / T_win))
     if np.all(np.isinf(U_tr)):  # no tracking limit: nothing is lost
-        one = np.ones(np.broadcast(u_x, T_seen).shape)
+        one = np.ones(u_x.shape)
         return WindowMoments(one, u_x * one, 0.0 * one, T_seen * one, T_seen * one)
     if window == "rectangle":
-        return rectangle_window(u_x, T_seen, U_tr, d_shear_seen, G)
-    return circle_window(u_x, T_seen, U_tr, d_shear_seen, G)
+        m = rectangle_window(u_x, T_win, U_tr, d_shear_seen, G)
+    else:
+        m = circle_window(u_x, T_win, U_tr, d_shear_seen, G)
+    if not np.any(sharp):
+        return m
+    zero = np.zeros(u_x.shape)
+    return WindowMoments(np.where(sharp, (np.abs(u_x) <= U_tr).astype(float), m.acceptance),
+                         np.where(sharp, np.clip(u_x, -U_tr, U_tr), m.u_x), np.where(sharp, zero, m.u_y),
+                         np.where(sharp, zero, m.T_xx), np.where(sharp, zero, m.T_yy))
 
 
 def relative_errors(F_over_F0, *, u_star, T_star, G, d_over_p, Ltr_over_d, window="rectangle") -> dict:
