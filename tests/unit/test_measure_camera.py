@@ -210,3 +210,11 @@ def test_cli_camera_window_and_measure(tmp_path, capsys):
 ])
 def test_cli_bad_options_are_one_line_exit_2(capsys, argv, option):
     _one_line_error(capsys, argv, option)
+
+
+def test_cli_a_binary_file_as_source_is_one_line_exit_2(capsys, tmp_path):
+    """An image given where a scene is expected is bad input (exit 2), not an internal error."""
+    image = tmp_path / "frame_0000.png"
+    image.write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(range(256)))
+    _one_line_error(capsys, ["measure", str(image), "--frame-rate", "1000/s", "--pixel-size", "0.049 mm",
+                             "--tracking-limit", "0.25"], "SOURCE")

@@ -83,7 +83,12 @@ class FlowProfile:
         if not path.is_file() and str(source) not in example_names():
             raise OptionError(field, str(source), "a bundled example (granulex examples), a scene file or a "
                                                  "solution directory (profiles.csv, summary.json)")
-        return cls.from_solution(solve(load_scene(str(source)), n=points), source=str(source))
+        try:
+            scene = load_scene(str(source))
+        except UnicodeDecodeError:  # a binary file (an image, say): io's TOML reader does not say so itself
+            raise OptionError(field, str(source), "a scene file (TOML text), a bundled example or a solution "
+                                                 "directory; this file is not text") from None
+        return cls.from_solution(solve(scene, n=points), source=str(source))
 
     def write(self, folder) -> Path:
         """profiles.csv and summary.json in the layout of ``Solution.write`` (the columns and
