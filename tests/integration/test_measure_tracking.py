@@ -225,3 +225,21 @@ def test_poisson_collisions_happen_at_the_rate_7_9(tmp_path):
     counts = np.array([int(r["collisions"]) for r in rows])
     expected = prof.collision_frequency(np.array([float(r["y_m"]) for r in rows])) / 1000.0
     assert abs(counts.sum() - expected.sum()) < 4 * math.sqrt(expected.sum())
+
+
+def test_centres_relocated_to_pixel_centres_add_6_20(tmp_path):
+    """The thesis's design of Fig. 6.3: every true centre moved to the centre of its pixel
+    before the two-frame velocity is taken adds (pF)²/6 (6.20) to T_xx, paired sphere by
+    sphere with the true-centre velocity; here at 12 pixels per diameter in the Fig. 3.2
+    cell, where the displacements spread over several pixels (the validity of 6.20), each
+    quarter of the cell within 4 batch-means standard errors (the measured z are below 1)."""
+    from granulex.apps.measure import errors as E
+    from granulex.apps.measure.profile import FlowProfile
+    from granulex.apps.measure.validate import truth_displacements
+
+    prof = FlowProfile.load("rectilinear_fig3_2", points=32)
+    cam = synthesize(prof, tmp_path, frames=30, collisions="poisson", images=False, diameter_px=12, quiet=True)
+    moved = truth_displacements(tmp_path, np.linspace(0.0, 1.0, 5))
+    theory = E.pixel_temperature_error(cam["pixel_size_m"], cam["frame_rate_per_s"]) / np.array(moved["T_instant"])
+    z = (np.array(moved["pixel_error"]) - theory) / np.array(moved["pixel_error_se"])
+    assert np.all(theory > 0.3) and np.all(np.abs(z) < 4.0), (moved["pixel_error"], theory, z)

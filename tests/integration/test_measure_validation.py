@@ -44,3 +44,19 @@ def test_fig_6_2_tracking_loss_agrees_with_the_theory(tmp_path):
     lost, kept = cases["Utr_over_U=0.2"]["strips"], cases["Utr_over_U=1"]["strips"]
     # near the walls U_tr = 0.2 U loses the fast spheres: T̃ well below the U_tr = U measurement
     assert lost["T_xx_tracked"][0] < 0.6 * kept["T_xx_tracked"][0]
+
+
+@pytest.mark.parametrize("F_over_F0", [1.85, 3.70])
+def test_fig_6_3_relocated_centres_agree_with_6_20_off_the_centre(tmp_path, F_over_F0):
+    """Fig. 6.3 as the thesis made it: d/p = 43, centres relocated to their pixel's centre,
+    200 frames. Away from the centre of the cell the pixel error agrees with (6.20) within
+    3 standard errors in every strip; in the centre, where the mean velocity vanishes and the
+    displacements stay within a pixel at the higher rate, the thesis reports disagreement too."""
+    prof = studies.flow(studies.FIG62)
+    case = studies.run_case(prof, tmp_path, frames=200, diameter_px=43.0, F_over_F0=F_over_F0, tracking_limit=0.45,
+                            tracked=False)
+    m = case["true_displacements"]
+    y, n = np.array(m["y_over_H"]), np.array(m["n"])
+    z = (np.array(m["pixel_error"]) - np.array(m["pixel_theory_over_T"])) / np.array(m["pixel_error_se"])
+    off = (np.abs(y - 0.5) > 0.1) & (n >= 200)
+    assert off.sum() >= 5 and np.all(np.abs(z[off]) <= 3.0), z

@@ -170,18 +170,33 @@ def figure_6_2(path, frames: int = 200, work=None, cases=None):
 
 # ------------------------------------------------------------------ Fig. 6.3
 def figure_6_3(path, frames: int = 200, work=None, cases=None):
-    """Fig. 6.3: the pixel error. (a) ΔT_xx/T_xx across the cell for d/p = 25, 34, 50 with
-    whole-pixel centres (symbols: tracked minus true variance of the same links) against
-    (6.20) (lines); (b) the measured ΔT over (pF)²/6 against d/p, whole-pixel and sub-pixel."""
+    """Fig. 6.3: the pixel error. (a) As the thesis: ΔT_xx/T_xx across the cell at d/p = 43,
+    F/F₀ = 1.85 and 3.70, centres relocated to their pixel's centre (symbols) against (6.20)
+    (lines); (b) tracked, F/F₀ = 1.85, d/p = 25, 34, 50 with whole-pixel centres (tracked
+    minus true variance of the same links); (c) the measured ΔT over (pF)²/6 against d/p,
+    whole-pixel and sub-pixel."""
     from .studies import study_fig_6_3
 
     plt = _plt()
     if cases is None:
         with tempfile.TemporaryDirectory() as tmp:
             cases = study_fig_6_3(work or tmp, frames=frames, quiet=False)["fig_6_3"]
-    fig, axes = plt.subplots(1, 2, figsize=(8.8, 4.0))
+    fig, axes = plt.subplots(1, 3, figsize=(12.0, 4.0))
+    for (name, case), (marker, style) in zip(((n, c) for n, c in cases.items() if "links" not in c),
+                                             (("o", "--"), ("s", "-"))):
+        m = case["true_displacements"]
+        y, n = _arr(m["y_over_H"]), _arr(m["n"])
+        use = n >= 200
+        F = case["settings"]["F_over_F0"]
+        axes[0].errorbar(100 * _arr(m["pixel_error"])[use], y[use], xerr=200 * _arr(m["pixel_error_se"])[use],
+                         fmt=marker, color="k", mfc="none", ms=5, capsize=2, label=f"F/F0 = {F:g}, relocated centres")
+        axes[0].plot(100 * _arr(m["pixel_theory_over_T"])[use], y[use], style, color="k", lw=1,
+                     label=f"F/F0 = {F:g}, (6.20)")
+    axes[0].set_xlabel("ΔT_xx/T_xx from pixels [%]")
+    axes[0].set_title("(a) as the thesis: d/p = 43, true centres to pixel centres", fontsize=7)
+    tracked = {n: c for n, c in cases.items() if "links" in c}
     ratios = {"none": [], "fit": []}
-    for (name, case), colour in zip(cases.items(), np.repeat(["tab:blue", "tab:orange", "tab:red"], 2)):
+    for (name, case), colour in zip(tracked.items(), np.repeat(["tab:blue", "tab:orange", "tab:red"], 2)):
         dp = case["settings"]["diameter_px"]
         refine = case["settings"]["refine"]
         b = case["links"]["by_strip"]
@@ -193,22 +208,31 @@ def figure_6_3(path, frames: int = 200, work=None, cases=None):
         use = n >= 200
         ratios[refine].append((dp, float(np.sum(n[use] * dT[use]) / np.sum(n[use]) / theory)))
         if refine == "none":
-            axes[0].plot(100 * dT[use] / T[use], y[use], "o", color=colour, ms=4, label=f"d/p = {dp:g}, tracked")
-            axes[0].plot(100 * theory / T[use], y[use], "-", color=colour, lw=1)
-    axes[0].set_xlabel("ΔT_xx/T_xx from pixels [%]  (lines: (6.20))")
-    axes[0].set_ylabel("$y/H$")
+            axes[1].plot(100 * dT[use] / T[use], y[use], "o", color=colour, ms=4, label=f"d/p = {dp:g}, tracked")
+            axes[1].plot(100 * theory / T[use], y[use], "-", color=colour, lw=1)
+    axes[1].set_xlabel("ΔT_xx/T_xx from pixels [%]  (lines: (6.20))")
+    axes[1].set_title("(b) tracked, whole-pixel centres, F/F0 = 1.85", fontsize=7)
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
+    axes[1].set_xscale("log")
+    axes[1].set_xticks([5, 10, 20, 50, 100, 200, 500])
+    axes[1].xaxis.set_major_formatter(ScalarFormatter())
+    axes[1].xaxis.set_minor_formatter(NullFormatter())
+    for ax in axes[:2]:
+        ax.set_ylabel("$y/H$")
     for refine, style, label in (("none", "o-", "whole-pixel centres (template match)"),
                                  ("fit", "s-", "sub-pixel circle fit")):
         r = np.array(ratios[refine])
-        axes[1].plot(r[:, 0], r[:, 1], style, label=label)
-    axes[1].axhline(1.0, color="k", lw=0.8, label="(6.20): centre relocated to its pixel's centre")
-    axes[1].set_xlabel("pixels per diameter d/p")
-    axes[1].set_ylabel("measured ΔT_xx / ((pF)²/6)")
-    axes[1].set_ylim(bottom=0)
+        axes[2].plot(r[:, 0], r[:, 1], style, label=label)
+    axes[2].axhline(1.0, color="k", lw=0.8, label="(6.20): centre relocated to its pixel's centre")
+    axes[2].set_xlabel("pixels per diameter d/p")
+    axes[2].set_ylabel("measured ΔT_xx / ((pF)²/6)")
+    axes[2].set_title("(c) tracked against (6.20), F/F0 = 1.85", fontsize=7)
+    axes[2].set_ylim(bottom=0)
     for ax in axes:
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=6.5)
-    _save(fig, path, "Fig. 6.3 conditions: the cell of Fig. 6.2, F/F0 = 1.85, L_tr = 0.45 d, no tracking loss")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=6)
+    _save(fig, path, "Fig. 6.3 conditions: the cell of Fig. 6.2, no tracking loss (±2 s.e.)")
     return cases
 
 

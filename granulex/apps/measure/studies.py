@@ -76,7 +76,10 @@ def run_case(profile: FlowProfile, folder, *, frames: int, diameter_px: float, F
               "true_displacements": {"y_over_H": (0.5 * (edges[1:] + edges[:-1])).tolist(), "n": moved["n"],
                                      "T_instant_over_U2": [x / U2 for x in moved["T_instant"]],
                                      "T_displacement_over_U2": [x / U2 for x in moved["T_displacement"]],
-                                     "ratio": moved["ratio"], "ratio_se": moved["ratio_se"]}}
+                                     "ratio": moved["ratio"], "ratio_se": moved["ratio_se"],
+                                     "pixel_error": moved["pixel_error"], "pixel_error_se": moved["pixel_error_se"],
+                                     "pixel_theory_over_T": [float(E.pixel_temperature_error(profile.diameter / diameter_px, F))
+                                                             / x if x > 0 else None for x in moved["T_instant"]]}}
     if not tracked:
         return record
     if fresh or not (track_dir / "strips.csv").is_file():
@@ -141,12 +144,18 @@ def study_fig_6_2(out, frames: int = 200, quiet: bool = True) -> dict:
 
 
 def study_fig_6_3(out, frames: int = 200, quiet: bool = True) -> dict:
-    """Pixel size: the cell of Fig. 6.2 at F/F₀ = 1.85 (Fig. 6.3's lower rate), d/p = 25, 34
-    and 50, tracked with whole-pixel centres and with the sub-pixel fit; the pixel error is
-    the tracked minus the true variance of the same links, against (6.20). (At d/p = 17 the
-    tracker fails: docs/measurement.md.)"""
+    """Pixel size: the cell of Fig. 6.2. As the thesis's Fig. 6.3: d/p = 43, F/F₀ = 1.85 and
+    3.70, every sphere within a diameter of the window, its velocity from its centres relocated
+    to their pixel's centre in two frames, paired with the same from the true centres (no
+    images). And tracked: F/F₀ = 1.85, d/p = 25, 34 and 50, with whole-pixel centres and with
+    the sub-pixel fit; the pixel error is the tracked minus the true variance of the same
+    links. Both against (6.20). (At d/p = 17 the tracker fails: docs/measurement.md.)"""
     prof = flow(FIG62)
     cases = {}
+    for F in (1.85, 3.70):
+        cases[f"thesis F/F0={F:g}"] = run_case(prof, Path(out) / f"fig_6_3_thesis_F{F:g}", frames=frames,
+                                               diameter_px=43.0, F_over_F0=F, tracking_limit=0.45, quiet=quiet,
+                                               tracked=False)
     for dp in (25.0, 34.0, 50.0):
         for refine in ("none", "fit"):
             cases[f"d/p={dp:g} {refine}"] = run_case(prof, Path(out) / f"fig_6_3_dp{dp:g}", frames=frames,

@@ -247,42 +247,55 @@ def truth_displacements(frames_dir, edges_over_H, mean_u=None, batches: int = 10
     their ratio with its standard error by batch means (``batches`` runs of frames). With
     ``mean_u`` (y [m] -> u_x [m/s]) the velocities are taken about the local mean, so that the
     spread of u_x across a strip (6.35), which collisions do not blur, is left out.
-    Returns lists per strip: "n", "T_instant", "T_displacement" [(m/s)²], "ratio", "ratio_se"."""
+    The same displacements from the centres relocated to their pixel's centre (the thesis's
+    simulations of Fig. 6.3, x̃ = x + ½pξ of 6.13) give the pixel error alone, paired sphere by
+    sphere: "pixel_error" = (T̃ - T)/T_xx, the variance of the relocated minus that of the true
+    displacements over the instantaneous T_xx, against (pF)²/6/T_xx of (6.20).
+    Returns lists per strip: "n", "T_instant", "T_displacement", "T_pixels" [(m/s)²], "ratio",
+    "ratio_se", "pixel_error", "pixel_error_se"."""
     folder = Path(frames_dir)
     cam = camera_of(folder)
-    F, H, n_frames = cam["frame_rate_per_s"], cam["H_m"], cam["frames"]
+    F, H, n_frames, p = cam["frame_rate_per_s"], cam["H_m"], cam["frames"], cam["pixel_size_m"]
     edges = np.asarray(edges_over_H, dtype=float) * H
     n_strips = len(edges) - 1
-    # per batch and strip: n, Σv, Σv² of displacements; n, Σv, Σv² of instantaneous velocities
-    sums = np.zeros((batches, n_strips, 6))
+    # per batch and strip: n, Σv, Σv² of displacements; of instantaneous velocities; of the
+    # displacements between pixel centres (x_px has its pixel centres at whole numbers)
+    sums = np.zeros((batches, n_strips, 9))
     last = {}
     with open(folder / "truth.csv", newline="") as fh:
         for r in csv.DictReader(fh):
             k, i = int(r["frame"]), int(r["id"])
-            x, y, vx = float(r["x_m"]), float(r["y_m"]), float(r["vx_m_per_s"])
+            x, y, vx, col = float(r["x_m"]), float(r["y_m"]), float(r["vx_m_per_s"]), round(float(r["x_px"]))
             vx -= mean_u(y) if mean_u else 0.0
             b = min(k * batches // max(n_frames, 1), batches - 1)
             j = int(np.searchsorted(edges, y, side="right")) - 1
             if 0 <= j < n_strips:
-                sums[b, j, 3:] += (1.0, vx, vx * vx)
+                sums[b, j, 3:6] += (1.0, vx, vx * vx)
             prev = last.get(i)
-            last[i] = (k, x, y)
+            last[i] = (k, x, y, col)
             if prev is None or prev[0] != k - 1 or abs(x - prev[1]) > 0.25 * H:  # no wrap in x
                 continue
             ym = 0.5 * (y + prev[2])
-            v = (x - prev[1]) * F - (mean_u(ym) if mean_u else 0.0)
+            mean = mean_u(ym) if mean_u else 0.0
+            v, vq = (x - prev[1]) * F - mean, (col - prev[3]) * p * F - mean
             j = int(np.searchsorted(edges, ym, side="right")) - 1
             if 0 <= j < n_strips:
                 sums[b, j, :3] += (1.0, v, v * v)
+                sums[b, j, 6:] += (1.0, vq, vq * vq)
 
     def variance(s):
         with np.errstate(invalid="ignore", divide="ignore"):
             return (s[..., 2] - s[..., 1] ** 2 / s[..., 0]) / (s[..., 0] - 1)
 
+    def batch_se(per_batch):
+        with np.errstate(invalid="ignore"):
+            return np.nanstd(per_batch, axis=0, ddof=1) / np.sqrt(np.sum(np.isfinite(per_batch), axis=0))
+
     total = sums.sum(axis=0)
-    T_disp, T_inst = variance(total[:, :3]), variance(total[:, 3:])
-    per_batch = variance(sums[..., :3]) / variance(sums[..., 3:])
-    with np.errstate(invalid="ignore"):
-        se = np.nanstd(per_batch, axis=0, ddof=1) / np.sqrt(np.sum(np.isfinite(per_batch), axis=0))
+    T_disp, T_inst, T_pix = variance(total[:, :3]), variance(total[:, 3:6]), variance(total[:, 6:])
+    inst = variance(sums[..., 3:6])
+    ratio_b = variance(sums[..., :3]) / inst
+    pixel_b = (variance(sums[..., 6:]) - variance(sums[..., :3])) / inst
     return {"n": total[:, 0].tolist(), "T_instant": T_inst.tolist(), "T_displacement": T_disp.tolist(),
-            "ratio": (T_disp / T_inst).tolist(), "ratio_se": se.tolist()}
+            "T_pixels": T_pix.tolist(), "ratio": (T_disp / T_inst).tolist(), "ratio_se": batch_se(ratio_b).tolist(),
+            "pixel_error": ((T_pix - T_disp) / T_inst).tolist(), "pixel_error_se": batch_se(pixel_b).tolist()}
