@@ -41,6 +41,10 @@ def test_fig_6_2_tracking_loss_agrees_with_the_theory(tmp_path):
     cases = studies.study_fig_6_2(tmp_path, frames=200)["fig_6_2"]
     for case in cases.values():
         _assert_agrees(case)
+        # as the thesis made Fig. 6.2: true instantaneous velocities, the faster than U_tr ignored, against (6.5)
+        for key in ("u_x", "T_xx"):
+            b = case["instantaneous"]["agreement"][key]
+            assert b["strips"] >= 5 and b["rms_z"] <= 2.0 and b["max_abs_z"] <= 3.0, (key, b)
     lost, kept = cases["Utr_over_U=0.2"]["strips"], cases["Utr_over_U=1"]["strips"]
     # near the walls U_tr = 0.2 U loses the fast spheres: T̃ well below the U_tr = U measurement
     assert lost["T_xx_tracked"][0] < 0.6 * kept["T_xx_tracked"][0]

@@ -143,20 +143,37 @@ def _synthetic_profiles(axes, case, marker="o", label="tracked synthetic", colou
 # ------------------------------------------------------------------ Fig. 6.2
 def figure_6_2(path, frames: int = 200, work=None, cases=None):
     """Fig. 6.2: tracking loss in the cell of Figs. 6.2-6.4 (walls at ±U/2, ν̄ = 0.45),
-    U_tr/U = 1 and 0.2: the tracked ũ_x and T̃_xx (symbols) against the theory (lines)."""
+    U_tr/U = 1 and 0.2: the tracked ũ_x and T̃_xx (filled symbols) against the theory on the
+    sequence's truth (dotted), and, as the thesis made its figure, the true instantaneous
+    velocities of the spheres within a diameter of the window with those faster than U_tr
+    ignored (open symbols) against (6.9), (6.11) (black lines)."""
     from .studies import study_fig_6_2
 
     plt = _plt()
     if cases is None:
         with tempfile.TemporaryDirectory() as tmp:
             cases = study_fig_6_2(work or tmp, frames=frames, quiet=False)["fig_6_2"]
-    fig, axes = plt.subplots(1, 2, figsize=(8.4, 4.0), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(8.4, 4.4), sharey=True)
     notes = []
-    for (name, case), (marker, colour) in zip(cases.items(), (("s", "tab:blue"), ("o", "tab:red"))):
-        _synthetic_profiles(axes, case, marker, name.replace("_over_", "/"), colour)
+    for (name, case), (marker, colour, style) in zip(cases.items(), (("s", "tab:blue", "-"), ("o", "tab:red", "-."))):
+        label = name.replace("_over_", "/")
+        _synthetic_profiles(axes, case, marker, label, colour)
         t = case["truth"]
         a = case["agreement"]
-        notes.append(f"{name.replace('_over_', '/')}: rms z {a['u_x']['rms_z']:.2f} (u), {a['T_xx']['rms_z']:.2f} (T)")
+        note = f"{label}: tracked rms z {a['u_x']['rms_z']:.2f} (u), {a['T_xx']['rms_z']:.2f} (T)"
+        inst = case.get("instantaneous")
+        if inst:  # the thesis's design: instantaneous velocities, the faster than U_tr ignored
+            y = _arr(inst["y_over_H"])
+            use = _arr(inst["n"]) >= 200
+            for ax, key, unit in ((axes[0], "u_x", "over_U"), (axes[1], "T_xx", "over_U2")):
+                ax.errorbar(_arr(inst[f"{key}_{unit}"])[use], y[use], xerr=2 * _arr(inst[f"{key}_se_{unit}"])[use],
+                            fmt=marker, color=colour, mfc="none", ms=6, capsize=2,
+                            label=f"{label}, |v| ≤ U_tr of the true velocities")
+                ax.plot(_arr(inst["rectangle"][f"{key}_{unit}"])[use], y[use], style, color="k", lw=0.8,
+                        label=f"{label}, (6.9)/(6.11)")
+            b = inst["agreement"]
+            note += f", true velocities vs (6.5) {b['u_x']['rms_z']:.2f}, {b['T_xx']['rms_z']:.2f}"
+        notes.append(note)
     axes[0].plot(_arr(t["u_over_U"]), _arr(t["y_over_H"]), "k-", lw=0.8, label="true (the sequence)")
     axes[1].plot(_arr(t["T_over_U2"]), _arr(t["y_over_H"]), "k-", lw=0.8, label="true (the sequence)")
     for ax, label in zip(axes, ("$u_x/U$", "$T_{xx}/U^2$")):
@@ -164,7 +181,7 @@ def figure_6_2(path, frames: int = 200, work=None, cases=None):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6)
     axes[0].set_ylabel("$y/H$")
-    _save(fig, path, "Fig. 6.2 conditions: walls at ±U/2, ν̄ = 0.45, F/F0 = 1.25, d/p = 34; " + "; ".join(notes))
+    _save(fig, path, "Fig. 6.2 conditions: walls at ±U/2, ν̄ = 0.45, F/F0 = 1.25, d/p = 34\n" + "\n".join(notes))
     return cases
 
 

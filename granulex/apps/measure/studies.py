@@ -30,7 +30,8 @@ from .camera import Camera, measure_solution, strip_edges
 from .profile import FlowProfile
 from .synth import synthesize
 from .track import track
-from .validate import compare_detections, compare_links, compare_strips, truth_displacements, truth_profile
+from .validate import (compare_detections, compare_links, compare_strips, speed_filtered_statistics, truth_displacements,
+                       truth_profile)
 
 FIG66 = {"example": "rectilinear_fig3_2", "set": {"flow.mean_volume_fraction": 0.3}}  # U = 0.8 m/s as bundled
 FIG62 = {"example": "tracking_fig6_2", "set": {}}
@@ -138,9 +139,39 @@ def study_fig_6_2(out, frames: int = 200, quiet: bool = True) -> dict:
     cases = {}
     for utr in (1.0, 0.2):
         L = utr / (2.0 * F_over_F0)
-        cases[f"Utr_over_U={utr:g}"] = run_case(prof, Path(out) / "fig_6_2", frames=frames, diameter_px=34.0,
-                                                F_over_F0=F_over_F0, tracking_limit=L, quiet=quiet)
+        case = run_case(prof, Path(out) / "fig_6_2", frames=frames, diameter_px=34.0, F_over_F0=F_over_F0,
+                        tracking_limit=L, quiet=quiet)
+        case["instantaneous"] = speed_window_case(prof, Path(case["folder"]) / "frames", utr * prof.U)
+        cases[f"Utr_over_U={utr:g}"] = case
     return {"fig_6_2": cases}
+
+
+def speed_window_case(profile: FlowProfile, frames_dir, U_tr: float) -> dict:
+    """Fig. 6.2 as the thesis made it: the instantaneous velocities of every sphere within a
+    diameter of the window, those faster than U_tr ignored, per strip of one diameter
+    (:func:`~granulex.apps.measure.validate.speed_filtered_statistics`), beside the tracking
+    window (6.5) alone (no pixels, no collisions) applied to the sequence's own flow of those
+    spheres, and beside the square (6.9), (6.11) of the thesis's lines."""
+    truth = truth_profile(frames_dir, population="window")
+    U, d = profile.U, profile.diameter
+    F = json.loads((Path(frames_dir) / "camera.json").read_text())["frame_rate_per_s"]
+    L = U_tr / (F * d)
+    out = {"U_tr_over_U": U_tr / U}
+    for window in ("circle", "rectangle"):
+        m = measure_solution(truth, Camera(F, 0.0, L, window=window, collisions="none")).columns
+        out[window] = {"u_x_over_U": m["u_x_measured_over_U"].tolist(), "T_xx_over_U2": m["T_xx_measured_over_U2"].tolist()}
+    edges = np.append(m["y_low_over_H"], m["y_high_over_H"][-1])
+    s = speed_filtered_statistics(frames_dir, edges, U_tr)
+    out.update({"y_over_H": m["y_over_H"].tolist(), "n": s["n"], "acceptance": s["acceptance"],
+                "u_x_true_over_U": m["u_x_true_over_U"].tolist(), "T_xx_true_over_U2": m["T_xx_true_over_U2"].tolist(),
+                "u_x_over_U": [x / U for x in s["u_x"]], "u_x_se_over_U": [x / U for x in s["u_x_se"]],
+                "T_xx_over_U2": [x / U**2 for x in s["T_xx"]], "T_xx_se_over_U2": [x / U**2 for x in s["T_xx_se"]]})
+    z = {k: (np.array(out[f"{k}_{u}"]) - np.array(out["circle"][f"{k}_{u}"])) / np.array(out[f"{k}_se_{u}"])
+         for k, u in (("u_x", "over_U"), ("T_xx", "over_U2"))}
+    use = np.array(s["n"]) >= 200
+    out["agreement"] = {k: {"strips": int(use.sum()), "rms_z": float(np.sqrt(np.mean(v[use] ** 2))),
+                            "max_abs_z": float(np.abs(v[use]).max())} for k, v in z.items()}
+    return out
 
 
 def study_fig_6_3(out, frames: int = 200, quiet: bool = True) -> dict:

@@ -299,3 +299,37 @@ def truth_displacements(frames_dir, edges_over_H, mean_u=None, batches: int = 10
     return {"n": total[:, 0].tolist(), "T_instant": T_inst.tolist(), "T_displacement": T_disp.tolist(),
             "T_pixels": T_pix.tolist(), "ratio": (T_disp / T_inst).tolist(), "ratio_se": batch_se(ratio_b).tolist(),
             "pixel_error": ((T_pix - T_disp) / T_inst).tolist(), "pixel_error_se": batch_se(pixel_b).tolist()}
+
+
+def speed_filtered_statistics(frames_dir, edges_over_H, speed_limit: float, batches: int = 10) -> dict:
+    """The measurement the thesis's simulations of Fig. 6.2 make: the strip statistics of the
+    instantaneous velocities of every sphere within a diameter of the window whose in-plane
+    speed is at most ``speed_limit`` = U_tr [m/s] (p = 0, no collisions between frames: the
+    tracking window (6.5) alone), pooled by strip of its height. Returns lists per strip:
+    "n", "acceptance", "u_x" [m/s] and "T_xx" [(m/s)²] of the kept spheres, with standard
+    errors "u_x_se", "T_xx_se" by batch means (``batches`` runs of frames)."""
+    folder = Path(frames_dir)
+    n_frames, H = camera_of(folder)["frames"], camera_of(folder)["H_m"]
+    edges = np.asarray(edges_over_H, dtype=float) * H
+    n_strips = len(edges) - 1
+    sums = np.zeros((batches, n_strips, 4))  # all spheres; kept: n, Σv, Σv²
+    with open(folder / "truth.csv", newline="") as fh:
+        for r in csv.DictReader(fh):
+            if float(r["z_over_d"]) > 1.5:  # the "visible" spheres of §6.2.1
+                continue
+            j = int(np.searchsorted(edges, float(r["y_m"]), side="right")) - 1
+            if not 0 <= j < n_strips:
+                continue
+            vx, vy = float(r["vx_m_per_s"]), float(r["vy_m_per_s"])
+            b = min(int(r["frame"]) * batches // max(n_frames, 1), batches - 1)
+            sums[b, j, 0] += 1.0
+            if vx * vx + vy * vy <= speed_limit**2:
+                sums[b, j, 1:] += (1.0, vx, vx * vx)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = sums[..., 2] / sums[..., 1]
+        var = (sums[..., 3] - sums[..., 2] ** 2 / sums[..., 1]) / (sums[..., 1] - 1.0)
+        t = sums.sum(axis=0)
+        u, T = t[:, 2] / t[:, 1], (t[:, 3] - t[:, 2] ** 2 / t[:, 1]) / (t[:, 1] - 1.0)
+        se = lambda a: np.nanstd(a, axis=0, ddof=1) / np.sqrt(np.sum(np.isfinite(a), axis=0))  # noqa: E731
+        return {"n": t[:, 1].tolist(), "acceptance": (t[:, 1] / t[:, 0]).tolist(), "u_x": u.tolist(),
+                "T_xx": T.tolist(), "u_x_se": se(mean).tolist(), "T_xx_se": se(var).tolist()}
