@@ -5,6 +5,9 @@ true centres of truth.csv: the detection rate of unoccluded spheres, the rms cen
 the detections of partly occluded spheres and the false detections (near no sphere).
 :func:`compare_strips` sets the tracked strip statistics beside the virtual camera's
 prediction for the same camera (and the solution the sequence was drawn from).
+:func:`speed_filtered_statistics` and :func:`truth_displacements` make, on the truth alone,
+the measurements of the thesis's own simulations for Figs. 6.2-6.4 (speeds above U_tr
+ignored; velocities from true or pixel-centred positions in two frames).
 """
 
 from __future__ import annotations
