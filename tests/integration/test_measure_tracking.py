@@ -232,7 +232,8 @@ def test_centres_relocated_to_pixel_centres_add_6_20(tmp_path):
     before the two-frame velocity is taken adds (pF)²/6 (6.20) to T_xx, paired sphere by
     sphere with the true-centre velocity; here at 12 pixels per diameter in the Fig. 3.2
     cell, where the displacements spread over several pixels (the validity of 6.20), each
-    quarter of the cell within 4 batch-means standard errors (the measured z are below 1)."""
+    quarter of the cell within 4 batch-means standard errors (the measured z are below 1).
+    The y-velocities from the true centres are blurred as the Poisson form of (6.30) says."""
     from granulex.apps.measure import errors as E
     from granulex.apps.measure.profile import FlowProfile
     from granulex.apps.measure.validate import truth_displacements
@@ -243,3 +244,8 @@ def test_centres_relocated_to_pixel_centres_add_6_20(tmp_path):
     theory = E.pixel_temperature_error(cam["pixel_size_m"], cam["frame_rate_per_s"]) / np.array(moved["T_instant"])
     z = (np.array(moved["pixel_error"]) - theory) / np.array(moved["pixel_error_se"])
     assert np.all(theory > 0.3) and np.all(np.abs(z) < 4.0), (moved["pixel_error"], theory, z)
+    # the same true displacements in y are blurred by the Poisson collisions at (7.9) (Fig. 6.4's triangles)
+    y = 0.5 * (np.linspace(0.0, 1.0, 5)[1:] + np.linspace(0.0, 1.0, 5)[:-1]) * prof.H
+    blur = E.poisson_collision_factor(prof.collision_frequency(y) / cam["frame_rate_per_s"])
+    z_yy = (np.array(moved["ratio_yy"]) - blur) / np.array(moved["ratio_yy_se"])
+    assert np.all(blur < 0.92) and np.all(np.abs(z_yy) < 4.0), (moved["ratio_yy"], blur, z_yy)

@@ -255,7 +255,7 @@ def figure_6_3(path, frames: int = 200, work=None, cases=None):
 
 # ------------------------------------------------------------------ Fig. 6.4
 def figure_6_4(path, frames: int = 200, work=None, cases=None):
-    """Fig. 6.4: T̃_xx/T_xx against α = f_coll Δt at y/H ≈ 0.5 and 0.8, as the thesis measures it
+    """Fig. 6.4: T̃_xx/T_xx and T̃_yy/T_yy against α = f_coll Δt at y/H ≈ 0.5 and 0.8, as the thesis measures it
     (velocities from the true positions in two frames, p = 0, U_tr = ∞) for collisions as a
     Poisson process at (7.9) and as hard-sphere contacts, and as the tracker measures the
     hard-sphere sequences (less the links' measured pixel noise); against (6.30) and its
@@ -266,35 +266,38 @@ def figure_6_4(path, frames: int = 200, work=None, cases=None):
     if cases is None:
         with tempfile.TemporaryDirectory() as tmp:
             cases = study_fig_6_4(work or tmp, frames=frames, quiet=False)["fig_6_4"]
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    styles = {("poisson", "true", 0.5): ("s", "tab:blue", "none"), ("poisson", "true", 0.8): ("o", "tab:blue", "none"),
-              ("contact", "true", 0.5): ("^", "tab:red", "none"), ("contact", "true", 0.8): ("v", "tab:red", "none"),
-              ("contact", "tracked", 0.5): ("^", "tab:red", "tab:red"),
-              ("contact", "tracked", 0.8): ("v", "tab:red", "tab:red")}
+    fig, ax = plt.subplots(figsize=(6.8, 4.8))
+    # the thesis's symbols: squares and circles T̃_xx/T_xx, triangles T̃_yy/T_yy, at y/H = 0.5 and 0.8
+    markers = {("true", 0.5): "s", ("true", 0.8): "o", ("true yy", 0.5): "^", ("true yy", 0.8): "v",
+               ("tracked", 0.5): "s", ("tracked", 0.8): "o"}
+    what = {"true": "T̃xx/Txx, true positions", "true yy": "T̃yy/Tyy, true positions", "tracked": "T̃xx/Txx, tracked"}
     for key, pts in collision_points(cases).items():
         pts = np.array(pts)
-        marker, colour, face = styles[key]
         mode, how, yt = key
-        ax.errorbar(pts[:, 0], pts[:, 1], yerr=2 * pts[:, 2], fmt=marker, color=colour, mfc=face, ms=5, capsize=2,
-                    label=f"{mode}, {'true positions' if how == 'true' else 'tracked'}, y/H ≈ {yt:g}")
+        colour = "tab:blue" if mode == "poisson" else "tab:red"
+        ax.errorbar(pts[:, 0], pts[:, 1], yerr=2 * pts[:, 2], fmt=markers[how, yt], color=colour,
+                    mfc=colour if how == "tracked" else "none", ms=5, capsize=2,
+                    label=f"{mode}, {what[how]}, y/H ≈ {yt:g}")
     a = np.linspace(0.0, 3.0, 200)
     ax.plot(a, E.collision_factor(a), "k-", label="(6.30): 1 - α/3")
+    a = np.linspace(0.0, 3.8, 200)
     ax.plot(a, E.poisson_collision_factor(a), "k--", label="every collision counted: 2(α - 1 + e^-α)/α²")
     ax.axvline(1.0, color="0.6", ls=":", lw=0.8)
     ax.set_xlabel("α = f_coll/F (counted in the sequence)")
-    ax.set_ylabel("$\\tilde T_{xx}/T_{xx}$")
-    ax.set_ylim(0.0, 1.2)
+    ax.set_ylabel("$\\tilde T_{xx}/T_{xx}$, $\\tilde T_{yy}/T_{yy}$")
+    ax.set_ylim(0.0, 1.7)  # the tracked point at F/F0 = 3 is 1.56: its pixel noise, subtracted, is 2.5 T_xx
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=6)
+    ax.legend(fontsize=5.5, ncol=2, loc="lower left")
     _save(fig, path, "Fig. 6.4 conditions: the cell of Fig. 6.2, d/p = 34, L_tr = 0.45 d, F/F0 = 0.3-3 (±2 s.e.)")
     return cases
 
 
 def collision_points(cases: dict, y_targets=(0.5, 0.8)) -> dict:
-    """{(mode, "true" | "tracked", y): [(α, T̃/T, s.e.)]} in the strip nearest each y: α counted
-    in the sequence; "true": the variance of the velocities from true positions over that of the
-    instantaneous ones (s.e. by batch means); "tracked": the tracker's T̃_xx less the links'
-    measured pixel noise, over the true T_xx."""
+    """{(mode, "true" | "true yy" | "tracked", y): [(α, T̃/T, s.e.)]} in the strip nearest each
+    y: α counted in the sequence; "true": the variance of the x-velocities from true positions
+    over that of the instantaneous ones (s.e. by batch means), "true yy" the same of the
+    y-velocities; "tracked": the tracker's T̃_xx less the links' measured pixel noise, over the
+    true T_xx."""
     out = {}
     for case in cases.values():
         mode = case["settings"]["collisions"]
@@ -305,6 +308,8 @@ def collision_points(cases: dict, y_targets=(0.5, 0.8)) -> dict:
             k = int(np.nanargmin(np.abs(y - yt)))
             alpha = float(np.interp(y[k], t["y_over_H"], t["f_coll_per_s"])) / F
             out.setdefault((mode, "true", yt), []).append((alpha, moved["ratio"][k], moved["ratio_se"][k]))
+            if "ratio_yy" in moved:
+                out.setdefault((mode, "true yy", yt), []).append((alpha, moved["ratio_yy"][k], moved["ratio_yy_se"][k]))
             if "strips" in case:
                 s = case["strips"]
                 T_true = s["T_xx_true"][k]

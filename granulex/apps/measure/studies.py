@@ -78,6 +78,7 @@ def run_case(profile: FlowProfile, folder, *, frames: int, diameter_px: float, F
                                      "T_instant_over_U2": [x / U2 for x in moved["T_instant"]],
                                      "T_displacement_over_U2": [x / U2 for x in moved["T_displacement"]],
                                      "ratio": moved["ratio"], "ratio_se": moved["ratio_se"],
+                                     "ratio_yy": moved["ratio_yy"], "ratio_yy_se": moved["ratio_yy_se"],
                                      "pixel_error": moved["pixel_error"], "pixel_error_se": moved["pixel_error_se"],
                                      "pixel_theory_over_T": [float(E.pixel_temperature_error(profile.diameter / diameter_px, F))
                                                              / x if x > 0 else None for x in moved["T_instant"]]}}

@@ -254,37 +254,42 @@ def truth_displacements(frames_dir, edges_over_H, mean_u=None, batches: int = 10
     simulations of Fig. 6.3, x̃ = x + ½pξ of 6.13) give the pixel error alone, paired sphere by
     sphere: "pixel_error" = (T̃ - T)/T_xx, the variance of the relocated minus that of the true
     displacements over the instantaneous T_xx, against (pF)²/6/T_xx of (6.20).
+    The y-components, T̃_yy/T_yy, are "ratio_yy" and "ratio_yy_se" (the triangles of Fig. 6.4).
     Returns lists per strip: "n", "T_instant", "T_displacement", "T_pixels" [(m/s)²], "ratio",
-    "ratio_se", "pixel_error", "pixel_error_se"."""
+    "ratio_se", "pixel_error", "pixel_error_se", "ratio_yy", "ratio_yy_se"."""
     folder = Path(frames_dir)
     cam = camera_of(folder)
     F, H, n_frames, p = cam["frame_rate_per_s"], cam["H_m"], cam["frames"], cam["pixel_size_m"]
     edges = np.asarray(edges_over_H, dtype=float) * H
     n_strips = len(edges) - 1
     # per batch and strip: n, Σv, Σv² of displacements; of instantaneous velocities; of the
-    # displacements between pixel centres (x_px has its pixel centres at whole numbers)
-    sums = np.zeros((batches, n_strips, 9))
+    # displacements between pixel centres (x_px has its pixel centres at whole numbers); of the
+    # y-displacements; of the instantaneous v_y
+    sums = np.zeros((batches, n_strips, 15))
     last = {}
     with open(folder / "truth.csv", newline="") as fh:
         for r in csv.DictReader(fh):
             k, i = int(r["frame"]), int(r["id"])
             x, y, vx, col = float(r["x_m"]), float(r["y_m"]), float(r["vx_m_per_s"]), round(float(r["x_px"]))
+            vy = float(r["vy_m_per_s"])
             vx -= mean_u(y) if mean_u else 0.0
             b = min(k * batches // max(n_frames, 1), batches - 1)
             j = int(np.searchsorted(edges, y, side="right")) - 1
             if 0 <= j < n_strips:
                 sums[b, j, 3:6] += (1.0, vx, vx * vx)
+                sums[b, j, 12:] += (1.0, vy, vy * vy)
             prev = last.get(i)
             last[i] = (k, x, y, col)
             if prev is None or prev[0] != k - 1 or abs(x - prev[1]) > 0.25 * H:  # no wrap in x
                 continue
             ym = 0.5 * (y + prev[2])
             mean = mean_u(ym) if mean_u else 0.0
-            v, vq = (x - prev[1]) * F - mean, (col - prev[3]) * p * F - mean
+            v, vq, w = (x - prev[1]) * F - mean, (col - prev[3]) * p * F - mean, (y - prev[2]) * F
             j = int(np.searchsorted(edges, ym, side="right")) - 1
             if 0 <= j < n_strips:
                 sums[b, j, :3] += (1.0, v, v * v)
-                sums[b, j, 6:] += (1.0, vq, vq * vq)
+                sums[b, j, 6:9] += (1.0, vq, vq * vq)
+                sums[b, j, 9:12] += (1.0, w, w * w)
 
     def variance(s):
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -295,13 +300,16 @@ def truth_displacements(frames_dir, edges_over_H, mean_u=None, batches: int = 10
             return np.nanstd(per_batch, axis=0, ddof=1) / np.sqrt(np.sum(np.isfinite(per_batch), axis=0))
 
     total = sums.sum(axis=0)
-    T_disp, T_inst, T_pix = variance(total[:, :3]), variance(total[:, 3:6]), variance(total[:, 6:])
+    T_disp, T_inst, T_pix = variance(total[:, :3]), variance(total[:, 3:6]), variance(total[:, 6:9])
     inst = variance(sums[..., 3:6])
     ratio_b = variance(sums[..., :3]) / inst
-    pixel_b = (variance(sums[..., 6:]) - variance(sums[..., :3])) / inst
+    pixel_b = (variance(sums[..., 6:9]) - variance(sums[..., :3])) / inst
+    ratio_yy = variance(total[:, 9:12]) / variance(total[:, 12:])
+    ratio_yy_b = variance(sums[..., 9:12]) / variance(sums[..., 12:])
     return {"n": total[:, 0].tolist(), "T_instant": T_inst.tolist(), "T_displacement": T_disp.tolist(),
             "T_pixels": T_pix.tolist(), "ratio": (T_disp / T_inst).tolist(), "ratio_se": batch_se(ratio_b).tolist(),
-            "pixel_error": ((T_pix - T_disp) / T_inst).tolist(), "pixel_error_se": batch_se(pixel_b).tolist()}
+            "pixel_error": ((T_pix - T_disp) / T_inst).tolist(), "pixel_error_se": batch_se(pixel_b).tolist(),
+            "ratio_yy": ratio_yy.tolist(), "ratio_yy_se": batch_se(ratio_yy_b).tolist()}
 
 
 def speed_filtered_statistics(frames_dir, edges_over_H, speed_limit: float, batches: int = 10) -> dict:
