@@ -177,7 +177,7 @@ def speed_window_case(profile: FlowProfile, frames_dir, U_tr: float) -> dict:
 
 def study_fig_6_3(out, frames: int = 200, quiet: bool = True) -> dict:
     """Pixel size: the cell of Fig. 6.2. As the thesis's Fig. 6.3: d/p = 43, F/F₀ = 1.85 and
-    3.70, every sphere within a diameter of the window, its velocity from its centres relocated
+    3.70, every sphere of the slab behind the window, its velocity from its centres relocated
     to their pixel's centre in two frames, paired with the same from the true centres (no
     images). And tracked: F/F₀ = 1.85, d/p = 25, 34 and 50, with whole-pixel centres and with
     the sub-pixel fit; the pixel error is the tracked minus the true variance of the same
