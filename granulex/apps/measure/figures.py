@@ -143,20 +143,37 @@ def _synthetic_profiles(axes, case, marker="o", label="tracked synthetic", colou
 # ------------------------------------------------------------------ Fig. 6.2
 def figure_6_2(path, frames: int = 200, work=None, cases=None):
     """Fig. 6.2: tracking loss in the cell of Figs. 6.2-6.4 (walls at ±U/2, ν̄ = 0.45),
-    U_tr/U = 1 and 0.2: the tracked ũ_x and T̃_xx (symbols) against the theory (lines)."""
+    U_tr/U = 1 and 0.2: the tracked ũ_x and T̃_xx (filled symbols) against the theory on the
+    sequence's truth (dotted), and, as the thesis made its figure, the true instantaneous
+    velocities of the spheres within a diameter of the window with those faster than U_tr
+    ignored (open symbols) against (6.9), (6.11) (black lines)."""
     from .studies import study_fig_6_2
 
     plt = _plt()
     if cases is None:
         with tempfile.TemporaryDirectory() as tmp:
             cases = study_fig_6_2(work or tmp, frames=frames, quiet=False)["fig_6_2"]
-    fig, axes = plt.subplots(1, 2, figsize=(8.4, 4.0), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(8.4, 4.4), sharey=True)
     notes = []
-    for (name, case), (marker, colour) in zip(cases.items(), (("s", "tab:blue"), ("o", "tab:red"))):
-        _synthetic_profiles(axes, case, marker, name.replace("_over_", "/"), colour)
+    for (name, case), (marker, colour, style) in zip(cases.items(), (("s", "tab:blue", "-"), ("o", "tab:red", "-."))):
+        label = name.replace("_over_", "/")
+        _synthetic_profiles(axes, case, marker, label, colour)
         t = case["truth"]
         a = case["agreement"]
-        notes.append(f"{name.replace('_over_', '/')}: rms z {a['u_x']['rms_z']:.2f} (u), {a['T_xx']['rms_z']:.2f} (T)")
+        note = f"{label}: tracked rms z {a['u_x']['rms_z']:.2f} (u), {a['T_xx']['rms_z']:.2f} (T)"
+        inst = case.get("instantaneous")
+        if inst:  # the thesis's design: instantaneous velocities, the faster than U_tr ignored
+            y = _arr(inst["y_over_H"])
+            use = _arr(inst["n"]) >= 200
+            for ax, key, unit in ((axes[0], "u_x", "over_U"), (axes[1], "T_xx", "over_U2")):
+                ax.errorbar(_arr(inst[f"{key}_{unit}"])[use], y[use], xerr=2 * _arr(inst[f"{key}_se_{unit}"])[use],
+                            fmt=marker, color=colour, mfc="none", ms=6, capsize=2,
+                            label=f"{label}, |v| ≤ U_tr of the true velocities")
+                ax.plot(_arr(inst["rectangle"][f"{key}_{unit}"])[use], y[use], style, color="k", lw=0.8,
+                        label=f"{label}, (6.9)/(6.11)")
+            b = inst["agreement"]
+            note += f", true velocities vs (6.5) {b['u_x']['rms_z']:.2f}, {b['T_xx']['rms_z']:.2f}"
+        notes.append(note)
     axes[0].plot(_arr(t["u_over_U"]), _arr(t["y_over_H"]), "k-", lw=0.8, label="true (the sequence)")
     axes[1].plot(_arr(t["T_over_U2"]), _arr(t["y_over_H"]), "k-", lw=0.8, label="true (the sequence)")
     for ax, label in zip(axes, ("$u_x/U$", "$T_{xx}/U^2$")):
@@ -164,24 +181,39 @@ def figure_6_2(path, frames: int = 200, work=None, cases=None):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6)
     axes[0].set_ylabel("$y/H$")
-    _save(fig, path, "Fig. 6.2 conditions: walls at ±U/2, ν̄ = 0.45, F/F0 = 1.25, d/p = 34; " + "; ".join(notes))
+    _save(fig, path, "Fig. 6.2 conditions: walls at ±U/2, ν̄ = 0.45, F/F0 = 1.25, d/p = 34\n" + "\n".join(notes))
     return cases
 
 
 # ------------------------------------------------------------------ Fig. 6.3
 def figure_6_3(path, frames: int = 200, work=None, cases=None):
-    """Fig. 6.3: the pixel error. (a) ΔT_xx/T_xx across the cell for d/p = 25, 34, 50 with
-    whole-pixel centres (symbols: tracked minus true variance of the same links) against
-    (6.20) (lines); (b) the measured ΔT over (pF)²/6 against d/p, whole-pixel and sub-pixel."""
+    """Fig. 6.3: the pixel error. (a) As the thesis: ΔT_xx/T_xx across the cell at d/p = 43,
+    F/F₀ = 1.85 and 3.70, centres relocated to their pixel's centre (symbols) against (6.20)
+    (lines); (b) tracked, F/F₀ = 1.85, d/p = 25, 34, 50 with whole-pixel centres (tracked
+    minus true variance of the same links); (c) the measured ΔT over (pF)²/6 against d/p,
+    whole-pixel and sub-pixel."""
     from .studies import study_fig_6_3
 
     plt = _plt()
     if cases is None:
         with tempfile.TemporaryDirectory() as tmp:
             cases = study_fig_6_3(work or tmp, frames=frames, quiet=False)["fig_6_3"]
-    fig, axes = plt.subplots(1, 2, figsize=(8.8, 4.0))
+    fig, axes = plt.subplots(1, 3, figsize=(12.0, 4.0))
+    for (name, case), (marker, style) in zip(((n, c) for n, c in cases.items() if "links" not in c),
+                                             (("o", "--"), ("s", "-"))):
+        m = case["true_displacements"]
+        y, n = _arr(m["y_over_H"]), _arr(m["n"])
+        use = n >= 200
+        F = case["settings"]["F_over_F0"]
+        axes[0].errorbar(100 * _arr(m["pixel_error"])[use], y[use], xerr=200 * _arr(m["pixel_error_se"])[use],
+                         fmt=marker, color="k", mfc="none", ms=5, capsize=2, label=f"F/F0 = {F:g}, relocated centres")
+        axes[0].plot(100 * _arr(m["pixel_theory_over_T"])[use], y[use], style, color="k", lw=1,
+                     label=f"F/F0 = {F:g}, (6.20)")
+    axes[0].set_xlabel("ΔT_xx/T_xx from pixels [%]")
+    axes[0].set_title("(a) as the thesis: d/p = 43, true centres to pixel centres", fontsize=7)
+    tracked = {n: c for n, c in cases.items() if "links" in c}
     ratios = {"none": [], "fit": []}
-    for (name, case), colour in zip(cases.items(), np.repeat(["tab:blue", "tab:orange", "tab:red"], 2)):
+    for (name, case), colour in zip(tracked.items(), np.repeat(["tab:blue", "tab:orange", "tab:red"], 2)):
         dp = case["settings"]["diameter_px"]
         refine = case["settings"]["refine"]
         b = case["links"]["by_strip"]
@@ -193,73 +225,97 @@ def figure_6_3(path, frames: int = 200, work=None, cases=None):
         use = n >= 200
         ratios[refine].append((dp, float(np.sum(n[use] * dT[use]) / np.sum(n[use]) / theory)))
         if refine == "none":
-            axes[0].plot(100 * dT[use] / T[use], y[use], "o", color=colour, ms=4, label=f"d/p = {dp:g}, tracked")
-            axes[0].plot(100 * theory / T[use], y[use], "-", color=colour, lw=1)
-    axes[0].set_xlabel("ΔT_xx/T_xx from pixels [%]  (lines: (6.20))")
-    axes[0].set_ylabel("$y/H$")
+            axes[1].plot(100 * dT[use] / T[use], y[use], "o", color=colour, ms=4, label=f"d/p = {dp:g}, tracked")
+            axes[1].plot(100 * theory / T[use], y[use], "-", color=colour, lw=1)
+    axes[1].set_xlabel("ΔT_xx/T_xx from pixels [%]  (lines: (6.20))")
+    axes[1].set_title("(b) tracked, whole-pixel centres, F/F0 = 1.85", fontsize=7)
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
+    axes[1].set_xscale("log")
+    axes[1].set_xticks([5, 10, 20, 50, 100, 200, 500])
+    axes[1].xaxis.set_major_formatter(ScalarFormatter())
+    axes[1].xaxis.set_minor_formatter(NullFormatter())
+    for ax in axes[:2]:
+        ax.set_ylabel("$y/H$")
     for refine, style, label in (("none", "o-", "whole-pixel centres (template match)"),
                                  ("fit", "s-", "sub-pixel circle fit")):
         r = np.array(ratios[refine])
-        axes[1].plot(r[:, 0], r[:, 1], style, label=label)
-    axes[1].axhline(1.0, color="k", lw=0.8, label="(6.20): centre relocated to its pixel's centre")
-    axes[1].set_xlabel("pixels per diameter d/p")
-    axes[1].set_ylabel("measured ΔT_xx / ((pF)²/6)")
-    axes[1].set_ylim(bottom=0)
+        axes[2].plot(r[:, 0], r[:, 1], style, label=label)
+    axes[2].axhline(1.0, color="k", lw=0.8, label="(6.20): centre relocated to its pixel's centre")
+    axes[2].set_xlabel("pixels per diameter d/p")
+    axes[2].set_ylabel("measured ΔT_xx / ((pF)²/6)")
+    axes[2].set_title("(c) tracked against (6.20), F/F0 = 1.85", fontsize=7)
+    axes[2].set_ylim(bottom=0)
     for ax in axes:
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=6.5)
-    _save(fig, path, "Fig. 6.3 conditions: the cell of Fig. 6.2, F/F0 = 1.85, L_tr = 0.45 d, no tracking loss")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=6)
+    _save(fig, path, "Fig. 6.3 conditions: the cell of Fig. 6.2, no tracking loss (±2 s.e.)")
     return cases
 
 
 # ------------------------------------------------------------------ Fig. 6.4
 def figure_6_4(path, frames: int = 200, work=None, cases=None):
-    """Fig. 6.4: T̃_xx/T_xx against α = f_coll Δt at y/H ≈ 0.5 and 0.8 (tracked, less the
-    measured pixel noise of the links) for collisions as a Poisson process at (7.9) and as
-    hard-sphere contacts, against (6.30) and its Poisson form."""
+    """Fig. 6.4: T̃_xx/T_xx and T̃_yy/T_yy against α = f_coll Δt at y/H ≈ 0.5 and 0.8, as the thesis measures it
+    (velocities from the true positions in two frames, p = 0, U_tr = ∞) for collisions as a
+    Poisson process at (7.9) and as hard-sphere contacts, and as the tracker measures the
+    hard-sphere sequences (less the links' measured pixel noise); against (6.30) and its
+    Poisson form."""
     from .studies import study_fig_6_4
 
     plt = _plt()
     if cases is None:
         with tempfile.TemporaryDirectory() as tmp:
             cases = study_fig_6_4(work or tmp, frames=frames, quiet=False)["fig_6_4"]
-    fig, ax = plt.subplots(figsize=(6.0, 4.2))
-    points = collision_points(cases)
-    styles = {("poisson", 0.5): ("s", "tab:blue"), ("poisson", 0.8): ("o", "tab:blue"),
-              ("contact", 0.5): ("^", "tab:red"), ("contact", 0.8): ("v", "tab:red")}
-    for (mode, yt), pts in points.items():
+    fig, ax = plt.subplots(figsize=(6.8, 4.8))
+    # the thesis's symbols: squares and circles T̃_xx/T_xx, triangles T̃_yy/T_yy, at y/H = 0.5 and 0.8
+    markers = {("true", 0.5): "s", ("true", 0.8): "o", ("true yy", 0.5): "^", ("true yy", 0.8): "v",
+               ("tracked", 0.5): "s", ("tracked", 0.8): "o"}
+    what = {"true": "T̃xx/Txx, true positions", "true yy": "T̃yy/Tyy, true positions", "tracked": "T̃xx/Txx, tracked"}
+    for key, pts in collision_points(cases).items():
         pts = np.array(pts)
-        marker, colour = styles[(mode, yt)]
-        ax.errorbar(pts[:, 0], pts[:, 1], yerr=2 * pts[:, 2], fmt=marker, color=colour, ms=4, capsize=2,
-                    label=f"{mode}, y/H ≈ {yt:g}")
-    a = np.linspace(0.0, 2.5, 200)
+        mode, how, yt = key
+        colour = "tab:blue" if mode == "poisson" else "tab:red"
+        ax.errorbar(pts[:, 0], pts[:, 1], yerr=2 * pts[:, 2], fmt=markers[how, yt], color=colour,
+                    mfc=colour if how == "tracked" else "none", ms=5, capsize=2,
+                    label=f"{mode}, {what[how]}, y/H ≈ {yt:g}")
+    a = np.linspace(0.0, 3.0, 200)
     ax.plot(a, E.collision_factor(a), "k-", label="(6.30): 1 - α/3")
+    a = np.linspace(0.0, 3.8, 200)
     ax.plot(a, E.poisson_collision_factor(a), "k--", label="every collision counted: 2(α - 1 + e^-α)/α²")
     ax.axvline(1.0, color="0.6", ls=":", lw=0.8)
     ax.set_xlabel("α = f_coll/F (counted in the sequence)")
-    ax.set_ylabel("$\\tilde T_{xx}/T_{xx}$")
+    ax.set_ylabel("$\\tilde T_{xx}/T_{xx}$, $\\tilde T_{yy}/T_{yy}$")
+    ax.set_ylim(0.0, 1.7)  # the tracked point at F/F0 = 3 is 1.56: its pixel noise, subtracted, is 2.5 T_xx
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=6.5)
+    ax.legend(fontsize=5.5, ncol=2, loc="lower left")
     _save(fig, path, "Fig. 6.4 conditions: the cell of Fig. 6.2, d/p = 34, L_tr = 0.45 d, F/F0 = 0.3-3 (±2 s.e.)")
     return cases
 
 
 def collision_points(cases: dict, y_targets=(0.5, 0.8)) -> dict:
-    """{(mode, y): [(α counted, T̃/T, s.e.)]}: in the strip nearest each y, the tracked T̃_xx less
-    the measured noise of the links' displacements, over the true T_xx of the strip."""
+    """{(mode, "true" | "true yy" | "tracked", y): [(α, T̃/T, s.e.)]} in the strip nearest each
+    y: α counted in the sequence; "true": the variance of the x-velocities from true positions
+    over that of the instantaneous ones (s.e. by batch means), "true yy" the same of the
+    y-velocities; "tracked": the tracker's T̃_xx less the links' measured pixel noise, over the
+    true T_xx."""
     out = {}
     for case in cases.values():
         mode = case["settings"]["collisions"]
         F = case["settings"]["frame_rate_per_s"]
-        s, t = case["strips"], case["truth"]
-        y = _arr(s["y_over_H"])
+        t, moved = case["truth"], case["true_displacements"]
+        y = _arr(moved["y_over_H"])
         for yt in y_targets:
             k = int(np.nanargmin(np.abs(y - yt)))
-            T_true = s["T_xx_true"][k]
-            noise = case["links"]["pixel_theory_over_U2"] * case["links"]["effective_pixel_ratio"] ** 2
             alpha = float(np.interp(y[k], t["y_over_H"], t["f_coll_per_s"])) / F
-            out.setdefault((mode, yt), []).append((alpha, (s["T_xx_tracked"][k] - noise) / T_true,
-                                                   s["T_xx_se"][k] / T_true))
+            out.setdefault((mode, "true", yt), []).append((alpha, moved["ratio"][k], moved["ratio_se"][k]))
+            if "ratio_yy" in moved:
+                out.setdefault((mode, "true yy", yt), []).append((alpha, moved["ratio_yy"][k], moved["ratio_yy_se"][k]))
+            if "strips" in case:
+                s = case["strips"]
+                T_true = s["T_xx_true"][k]
+                noise = case["links"]["pixel_theory_over_U2"] * case["links"]["effective_pixel_ratio"] ** 2
+                out.setdefault((mode, "tracked", yt), []).append((alpha, (s["T_xx_tracked"][k] - noise) / T_true,
+                                                                  s["T_xx_se"][k] / T_true))
     return out
 
 

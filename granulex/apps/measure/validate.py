@@ -5,6 +5,9 @@ true centres of truth.csv: the detection rate of unoccluded spheres, the rms cen
 the detections of partly occluded spheres and the false detections (near no sphere).
 :func:`compare_strips` sets the tracked strip statistics beside the virtual camera's
 prediction for the same camera (and the solution the sequence was drawn from).
+:func:`speed_filtered_statistics` and :func:`truth_displacements` make, on the truth alone,
+the measurements of the thesis's own simulations for Figs. 6.2-6.4 (speeds above U_tr
+ignored; velocities from true or pixel-centred positions in two frames).
 """
 
 from __future__ import annotations
@@ -130,9 +133,10 @@ def camera_of(frames_dir) -> dict:
     return json.loads((Path(frames_dir) / "camera.json").read_text())
 
 
-def truth_profile(frames_dir, bins_per_diameter: int = 4):
+def truth_profile(frames_dir, bins_per_diameter: int = 4, population: str = "unoccluded"):
     """The flow a synthetic sequence really has, from its truth.csv: u_x(y) and T_xx(y) of the
-    unoccluded spheres (those the tracker is after) in bins of d/``bins_per_diameter``, the
+    unoccluded spheres (those the tracker is after; ``population`` "window": every sphere
+    within a diameter of the window, for a sequence drawn without images) in bins of d/``bins_per_diameter``, the
     collision frequency counted in the sequence (collisions per sphere and frame × F, all
     spheres), and ν(y) of the flow it was drawn from (flow/). The error theory applied to this
     profile predicts what the tracker should measure; the synthetic flow itself departs from
@@ -148,7 +152,7 @@ def truth_profile(frames_dir, bins_per_diameter: int = 4):
         for r in csv.DictReader(fh):
             y.append(float(r["y_m"]))
             vx.append(float(r["vx_m_per_s"]))
-            unocc.append(r["unoccluded"] == "1")
+            unocc.append(r["unoccluded"] == "1" if population == "unoccluded" else float(r["z_over_d"]) <= 1.5)
             coll.append(int(r["collisions"]))
             frame.append(int(r["frame"]))
     y, vx, unocc, coll, frame = map(np.asarray, (y, vx, unocc, coll, frame))
@@ -237,3 +241,106 @@ def compare_links(tracks_csv, truth_csv, diameter_px: float, height_over_H=None,
     ys = np.asarray(ys)
     return LinkComparison(np.asarray(tracked).reshape(-1, 2), np.asarray(true).reshape(-1, 2),
                           height_over_H(ys) if height_over_H else ys, wrong)
+
+
+def truth_displacements(frames_dir, edges_over_H, mean_u=None, batches: int = 10) -> dict:
+    """The measurement the thesis's simulations of Fig. 6.4 make: the velocity of every sphere
+    from its true positions in two consecutive frames (p = 0, U_tr = ∞), pooled by strip of its
+    mean height, beside the variance of the true instantaneous velocities in the strip; and
+    their ratio with its standard error by batch means (``batches`` runs of frames). With
+    ``mean_u`` (y [m] -> u_x [m/s]) the velocities are taken about the local mean, so that the
+    spread of u_x across a strip (6.35), which collisions do not blur, is left out.
+    The same displacements from the centres relocated to their pixel's centre (the thesis's
+    simulations of Fig. 6.3, x̃ = x + ½pξ of 6.13) give the pixel error alone, paired sphere by
+    sphere: "pixel_error" = (T̃ - T)/T_xx, the variance of the relocated minus that of the true
+    displacements over the instantaneous T_xx, against (pF)²/6/T_xx of (6.20).
+    The y-components, T̃_yy/T_yy, are "ratio_yy" and "ratio_yy_se" (the triangles of Fig. 6.4).
+    Returns lists per strip: "n", "T_instant", "T_displacement", "T_pixels" [(m/s)²], "ratio",
+    "ratio_se", "pixel_error", "pixel_error_se", "ratio_yy", "ratio_yy_se"."""
+    folder = Path(frames_dir)
+    cam = camera_of(folder)
+    F, H, n_frames, p = cam["frame_rate_per_s"], cam["H_m"], cam["frames"], cam["pixel_size_m"]
+    edges = np.asarray(edges_over_H, dtype=float) * H
+    n_strips = len(edges) - 1
+    # per batch and strip: n, Σv, Σv² of displacements; of instantaneous velocities; of the
+    # displacements between pixel centres (x_px has its pixel centres at whole numbers); of the
+    # y-displacements; of the instantaneous v_y
+    sums = np.zeros((batches, n_strips, 15))
+    last = {}
+    with open(folder / "truth.csv", newline="") as fh:
+        for r in csv.DictReader(fh):
+            k, i = int(r["frame"]), int(r["id"])
+            x, y, vx, col = float(r["x_m"]), float(r["y_m"]), float(r["vx_m_per_s"]), round(float(r["x_px"]))
+            vy = float(r["vy_m_per_s"])
+            vx -= mean_u(y) if mean_u else 0.0
+            b = min(k * batches // max(n_frames, 1), batches - 1)
+            j = int(np.searchsorted(edges, y, side="right")) - 1
+            if 0 <= j < n_strips:
+                sums[b, j, 3:6] += (1.0, vx, vx * vx)
+                sums[b, j, 12:] += (1.0, vy, vy * vy)
+            prev = last.get(i)
+            last[i] = (k, x, y, col)
+            if prev is None or prev[0] != k - 1 or abs(x - prev[1]) > 0.25 * H:  # no wrap in x
+                continue
+            ym = 0.5 * (y + prev[2])
+            mean = mean_u(ym) if mean_u else 0.0
+            v, vq, w = (x - prev[1]) * F - mean, (col - prev[3]) * p * F - mean, (y - prev[2]) * F
+            j = int(np.searchsorted(edges, ym, side="right")) - 1
+            if 0 <= j < n_strips:
+                sums[b, j, :3] += (1.0, v, v * v)
+                sums[b, j, 6:9] += (1.0, vq, vq * vq)
+                sums[b, j, 9:12] += (1.0, w, w * w)
+
+    def variance(s):
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return (s[..., 2] - s[..., 1] ** 2 / s[..., 0]) / (s[..., 0] - 1)
+
+    def batch_se(per_batch):
+        with np.errstate(invalid="ignore"):
+            return np.nanstd(per_batch, axis=0, ddof=1) / np.sqrt(np.sum(np.isfinite(per_batch), axis=0))
+
+    total = sums.sum(axis=0)
+    T_disp, T_inst, T_pix = variance(total[:, :3]), variance(total[:, 3:6]), variance(total[:, 6:9])
+    inst = variance(sums[..., 3:6])
+    ratio_b = variance(sums[..., :3]) / inst
+    pixel_b = (variance(sums[..., 6:9]) - variance(sums[..., :3])) / inst
+    ratio_yy = variance(total[:, 9:12]) / variance(total[:, 12:])
+    ratio_yy_b = variance(sums[..., 9:12]) / variance(sums[..., 12:])
+    return {"n": total[:, 0].tolist(), "T_instant": T_inst.tolist(), "T_displacement": T_disp.tolist(),
+            "T_pixels": T_pix.tolist(), "ratio": (T_disp / T_inst).tolist(), "ratio_se": batch_se(ratio_b).tolist(),
+            "pixel_error": ((T_pix - T_disp) / T_inst).tolist(), "pixel_error_se": batch_se(pixel_b).tolist(),
+            "ratio_yy": ratio_yy.tolist(), "ratio_yy_se": batch_se(ratio_yy_b).tolist()}
+
+
+def speed_filtered_statistics(frames_dir, edges_over_H, speed_limit: float, batches: int = 10) -> dict:
+    """The measurement the thesis's simulations of Fig. 6.2 make: the strip statistics of the
+    instantaneous velocities of every sphere within a diameter of the window whose in-plane
+    speed is at most ``speed_limit`` = U_tr [m/s] (p = 0, no collisions between frames: the
+    tracking window (6.5) alone), pooled by strip of its height. Returns lists per strip:
+    "n", "acceptance", "u_x" [m/s] and "T_xx" [(m/s)²] of the kept spheres, with standard
+    errors "u_x_se", "T_xx_se" by batch means (``batches`` runs of frames)."""
+    folder = Path(frames_dir)
+    n_frames, H = camera_of(folder)["frames"], camera_of(folder)["H_m"]
+    edges = np.asarray(edges_over_H, dtype=float) * H
+    n_strips = len(edges) - 1
+    sums = np.zeros((batches, n_strips, 4))  # all spheres; kept: n, Σv, Σv²
+    with open(folder / "truth.csv", newline="") as fh:
+        for r in csv.DictReader(fh):
+            if float(r["z_over_d"]) > 1.5:  # the "visible" spheres of §6.2.1
+                continue
+            j = int(np.searchsorted(edges, float(r["y_m"]), side="right")) - 1
+            if not 0 <= j < n_strips:
+                continue
+            vx, vy = float(r["vx_m_per_s"]), float(r["vy_m_per_s"])
+            b = min(int(r["frame"]) * batches // max(n_frames, 1), batches - 1)
+            sums[b, j, 0] += 1.0
+            if vx * vx + vy * vy <= speed_limit**2:
+                sums[b, j, 1:] += (1.0, vx, vx * vx)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = sums[..., 2] / sums[..., 1]
+        var = (sums[..., 3] - sums[..., 2] ** 2 / sums[..., 1]) / (sums[..., 1] - 1.0)
+        t = sums.sum(axis=0)
+        u, T = t[:, 2] / t[:, 1], (t[:, 3] - t[:, 2] ** 2 / t[:, 1]) / (t[:, 1] - 1.0)
+        se = lambda a: np.nanstd(a, axis=0, ddof=1) / np.sqrt(np.sum(np.isfinite(a), axis=0))  # noqa: E731
+        return {"n": t[:, 1].tolist(), "acceptance": (t[:, 1] / t[:, 0]).tolist(), "u_x": u.tolist(),
+                "T_xx": T.tolist(), "u_x_se": se(mean).tolist(), "T_xx_se": se(var).tolist()}
