@@ -2,7 +2,8 @@
 so that it cannot drift from it.
 
 * At the start of a build, every thesis figure of ``granulex figure`` (the FIGURES table of
-  granulex.apps.figures) is drawn into ``docs/_generated/figures/``; the directive
+  granulex.apps.figures) is drawn into ``docs/_generated/figures/`` (the Chapter 6 study
+  figures from their stored results, docs/measurement_validation.json); the directive
   ``{granulex-gallery}`` shows them all, each with its description.
 * The directive ``{granulex-examples}`` is the table of the bundled example scenes (name,
   geometry, model, title), read from the scenes themselves.
@@ -23,13 +24,18 @@ def figure_file(number: str) -> Path:
     return FIGURES_DIR / f"figure_{number.replace('.', '_')}.png"
 
 
+#: the stored results of the Chapter 6 studies (their figures rerun them in tens of minutes)
+STUDY_RESULTS = Path(__file__).resolve().parent.parent / "measurement_validation.json"
+
+
 def draw_figures(app) -> None:
     from granulex.apps.figures import FIGURES, figure
+    from granulex.apps.measure.figures import FIGURES as STUDY_FIGURES
     from granulex.apps.progress import steps
 
     FIGURES_DIR.mkdir(parents=True, exist_ok=True)
     for number in steps(FIGURES, "docs: drawing the thesis figures"):
-        figure(number, figure_file(number))
+        figure(number, figure_file(number), STUDY_RESULTS if number in STUDY_FIGURES else None)
 
 
 class GalleryDirective(Directive):

@@ -196,7 +196,7 @@ def _design(args) -> int:
 def _figure(args) -> int:
     from .figures import figure
 
-    print(figure(args.number, args.out))
+    print(figure(args.number, args.out, args.results))
     return 0
 
 
@@ -330,6 +330,8 @@ def build_parser() -> argparse.ArgumentParser:
     fig = sub.add_parser("figure", help=f"draw a thesis figure by number ({', '.join(FIGURES)})", **common)
     fig.add_argument("number")
     fig.add_argument("--out", help="PNG file or directory (default figure_<number>.png)")
+    fig.add_argument("--results", metavar="FILE.json", help="draw a Chapter 6 study figure (6.2, 6.3, 6.4, 6.6) "
+                     "from stored study results (e.g. docs/measurement_validation.json) instead of rerunning it")
     fig.set_defaults(func=_figure)
     from .measure.commands import add_arguments
 

@@ -362,13 +362,20 @@ FIGURES = {
 }
 
 
-def figure(number: str, path=None) -> Path:
+def figure(number: str, path=None, results=None) -> Path:
     """Write thesis figure ``number`` as a PNG: to ``path`` (".png" added to a name without a
-    suffix), into it if it is a directory, or to figure_<number>.png. Returns the file written."""
+    suffix), into it if it is a directory, or to figure_<number>.png. ``results``: a file of
+    stored Chapter 6 study results to draw a study figure (6.2, 6.3, 6.4, 6.6) from, instead
+    of rerunning its synthetic study. Returns the file written."""
     if number not in FIGURES:
         raise OptionError("figure", number, f"one of {', '.join(FIGURES)}{suggestion(number, FIGURES, cutoff=0.5)}")
     module, func, _, *kwargs = FIGURES[number]
+    kwargs = dict(kwargs[0] if kwargs else {})
+    if results is not None:
+        from .measure.figures import stored_cases
+
+        kwargs["cases"] = stored_cases(number, results)
     default = f"figure_{number.replace('.', '_')}.png"
     out = output_file("--out", path, ".png", default) if path is not None else Path(default)
-    getattr(importlib.import_module(module), func)(out, **(kwargs[0] if kwargs else {}))
+    getattr(importlib.import_module(module), func)(out, **kwargs)
     return out

@@ -123,3 +123,22 @@ def test_console_script_runs(tmp_path):
                          text=True)
     assert res.returncode == 2
     assert res.stderr.count("\n") == 1 and "bundled example" in res.stderr
+
+
+def test_a_study_figure_draws_from_stored_results_and_refuses_other_figures(tmp_path, capsys):
+    """`granulex figure 6.x --results FILE` draws the study figure from its stored cases (as
+    the documentation build does) without rerunning the study; a figure without a study, or a
+    file without its study, is one line and exit 2."""
+    from pathlib import Path
+
+    from granulex.apps.cli import main
+
+    stored = Path(__file__).resolve().parents[2] / "docs" / "measurement_validation.json"
+    assert main(["figure", "6.4", "--results", str(stored), "--out", str(tmp_path / "f.png")]) == 0
+    assert (tmp_path / "f.png").stat().st_size > 10_000
+    assert main(["figure", "3.3", "--results", str(stored)]) == 2
+    assert "only the study figures 6.2, 6.3, 6.4, 6.6" in capsys.readouterr().err
+    (tmp_path / "other.json").write_text('{"fig_6_2": {}}')
+    assert main(["figure", "6.4", "--results", str(tmp_path / "other.json"), "--out", str(tmp_path / "g.png")]) == 2
+    err = capsys.readouterr().err
+    assert "the results of the study 'fig_6_4'" in err and err.count("\n") == 1 and not (tmp_path / "g.png").exists()

@@ -1,8 +1,10 @@
 """Figs. 6.2-6.6: the error theory against synthetic measurements (``granulex figure 6.x``).
 
 Figs. 6.2-6.4 and the symbols of 6.6 track synthetic sequences (:mod:`.studies`; each figure
-runs its cases, a few minutes, with progress on stderr); Fig. 6.5 is the theory alone. The
-thesis's molecular-dynamics data are not available; the synthetic sequences take their place.
+runs its cases, minutes to tens of minutes, with progress on stderr; ``granulex figure 6.x
+--results FILE`` draws from stored study results instead, as the documentation build does
+with docs/measurement_validation.json); Fig. 6.5 is the theory alone. The thesis's
+molecular-dynamics data are not available; the synthetic sequences take their place.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ...core.errors import OptionError
 from . import errors as E
 
 FIG65 = {"u_over_U": 0.5, "sqrtT_over_U": 0.08, "nu": 0.3, "d_over_p": 100.0, "Ltr_over_d": 0.25,
@@ -321,6 +324,25 @@ def collision_points(cases: dict, y_targets=(0.5, 0.8)) -> dict:
 
 FIGURES = {"6.2": ("fig_6_2", "figure_6_2"), "6.3": ("fig_6_3", "figure_6_3"), "6.4": ("fig_6_4", "figure_6_4"),
            "6.6": ("fig_6_6", "figure_6_6")}
+
+
+def stored_cases(number: str, path) -> dict:
+    """The stored results of the study behind Fig. ``number`` (6.2, 6.3, 6.4 or 6.6) in the
+    results file ``path`` (as :func:`main` writes it; docs/measurement_validation.json holds
+    those docs/measurement.md quotes), for drawing the figure without rerunning its study."""
+    if number not in FIGURES:
+        raise OptionError("--results", str(path), f"nothing for figure {number}: stored results draw only the "
+                                                  f"study figures {', '.join(FIGURES)}")
+    key = FIGURES[number][0]
+    p = Path(path)
+    try:
+        results = json.loads(p.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise OptionError("--results", str(path), f"a JSON file of the Chapter 6 studies ({err})") from None
+    if not isinstance(results, dict) or key not in results:
+        raise OptionError("--results", str(path), f"the results of the study {key!r} (python -m "
+                                                  "granulex.apps.measure.figures WORK writes them)")
+    return results[key]
 
 
 def draw_from_results(results: dict, out) -> list:
