@@ -321,6 +321,8 @@ def read_toml(path: Path) -> dict:
         text = path.read_text()
     except OSError as err:
         raise SceneError("scene", str(path), f"a readable TOML file ({err.strerror})") from None
+    except UnicodeDecodeError:
+        raise SceneError("scene", str(path), "a TOML file (it is not text: an image or another binary file?)") from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:

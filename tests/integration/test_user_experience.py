@@ -262,3 +262,11 @@ def test_help_is_plain_text_with_exit_codes_and_there_is_a_version():
     assert code == 0 and out.strip() == f"granulex {granulex.__version__}"
     code, out, _ = run_cli("show", "koch_sangani_carman")
     assert code == 0 and "family: drag" in out and "reference: Eqs. (4.10)-(4.11)" in out and "validity: nu" in out
+
+
+def test_a_binary_file_given_as_a_scene_is_bad_input(tmp_path, capsys):
+    image = tmp_path / "image.png"
+    image.write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe" * 8)
+    assert cli.main(["run", str(image), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert "it is not text" in err and err.count("\n") == 1
