@@ -212,10 +212,11 @@ def kernel_parameters(model):
     side_params = [s[1] for s in sides] + [[0.0] * N_WALL_PARAMETERS] * (2 - len(sides))
     ints = np.array([closure, walls[0][0], walls[1][0], len(sides), *side_kinds, len(effects), *effects])
     params = {"e_eff": pb.e_eff, "Fr": pb.Fr, "W": pb.W if pb.W is not None else np.inf}
-    doubles = np.array([pb.nu_bar, 1.0 / (pb.R_bar * pb.H), *pb.wall_speeds,
-                        *(float(params[k]) for k in tables.PARAMETERS),
-                        *walls[0][1], *walls[1][1], *side_params[0], *side_params[1]], dtype=float)
-    return ints, doubles, len(effects)
+    doubles = np.array([pb.nu_bar, 1.0 / (pb.R_bar * pb.H), *pb.wall_speeds, *(params[k] for k in tables.PARAMETERS),
+                        *walls[0][1], *walls[1][1], *side_params[0], *side_params[1]])
+    if np.iscomplexobj(doubles):  # e.g. a cross section inside another model's complex-step Jacobian
+        return "complex-valued parameters have no compiled form"
+    return ints, doubles.astype(float), len(effects)
 
 
 def volume_fraction(problem, p_over_T):

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 from attrs import define
 
-from ...core.errors import OptionError
+from ...core.errors import OptionError, SceneError
 from . import errors as E
 
 
@@ -85,9 +85,11 @@ class FlowProfile:
                                                  "solution directory (profiles.csv, summary.json)")
         try:
             scene = load_scene(str(source))
-        except UnicodeDecodeError:  # a binary file (an image, say): io's TOML reader does not say so itself
-            raise OptionError(field, str(source), "a scene file (TOML text), a bundled example or a solution "
-                                                 "directory; this file is not text") from None
+        except SceneError as err:
+            if err.field != "scene":  # an error inside the scene: it names its own field
+                raise
+            raise OptionError(field, str(source), f"a scene file, a bundled example or a solution directory: "
+                                                 f"{err.expected}") from None
         return cls.from_solution(solve(scene, n=points), source=str(source))
 
     def write(self, folder) -> Path:
