@@ -204,18 +204,19 @@ def minimum_frame_rate(cell: Cell, sol, tolerance: float = FRAME_RATE_TOLERANCE,
 
 
 # ------------------------------------------------------------------ E.1: viscous dissipation
-def viscous_dissipation_cases(cell: Cell, controls: list[dict]) -> dict:
-    """The swept scene keys of E.1, paired, one value per control row: ν̄, P_g and the wall
-    speeds U_i = −U_o = U/2 from St = ρ_s σ² U/(18 µ_g H)."""
-    changes = {"flow.mean_volume_fraction": [], "gas.pressure": [], "walls.inner.velocity": [],
-               "walls.outer.velocity": []}
-    for row in controls:
-        U = cell.wall_speed(row["St"], cell.gas(row["Pg_atm"]))
-        changes["flow.mean_volume_fraction"].append(row["nu_bar"])
-        changes["gas.pressure"].append(f"{row['Pg_atm']!r} atm")
-        changes["walls.inner.velocity"].append(f"{0.5 * U!r} m/s")
-        changes["walls.outer.velocity"].append(f"{-0.5 * U!r} m/s")
-    return changes
+def paired_changes(case, cell: Cell, controls: list[dict]) -> dict:
+    """The swept scene keys of a matrix, paired: for each key, its value at every control
+    row, from ``case(cell, row)`` (the scene keys of one row)."""
+    rows = [case(cell, row) for row in controls]
+    return {key: [r[key] for r in rows] for key in rows[0]}
+
+
+def viscous_dissipation_case(cell: Cell, row: dict) -> dict:
+    """The scene keys of an E.1 row: ν̄, P_g and the wall speeds U_i = −U_o = U/2 from
+    St = ρ_s σ² U/(18 µ_g H)."""
+    U = cell.wall_speed(row["St"], cell.gas(row["Pg_atm"]))
+    return {"flow.mean_volume_fraction": row["nu_bar"], "gas.pressure": f"{row['Pg_atm']!r} atm",
+            "walls.inner.velocity": f"{0.5 * U!r} m/s", "walls.outer.velocity": f"{-0.5 * U!r} m/s"}
 
 
 def viscous_dissipation_row(cell: Cell, row: dict, case) -> dict:
@@ -264,19 +265,14 @@ def model_pressure_gradient(cell: Cell, R_tau: float) -> float:
     return R_tau * (R / R_bar) * (cell.inner_radius / cell.r0) ** 2
 
 
-def viscous_drag_cases(cell: Cell, controls: list[dict]) -> dict:
-    """The swept scene keys of E.2, paired, one value per control row: ν̿, P_g (the mean of
-    the distributors', which the model's (5.30) splits ±ΔP_g/2 about it), the inner wall speed
-    U_i from St = ρ_s σ² U_i/(18 µ_g H) (the outer wall at rest) and R_τ,exp."""
-    changes = {"flow.mean_volume_fraction": [], "development.gas.pressure": [], "walls.inner.velocity": [],
-               "development.gas.R_tau_exp": []}
-    for row in controls:
-        U_i = cell.wall_speed(row["St"], cell.gas(row["Pg_atm"]))
-        changes["flow.mean_volume_fraction"].append(row["nu_bar_cell"])
-        changes["development.gas.pressure"].append(f"{row['Pg_atm']!r} atm")
-        changes["walls.inner.velocity"].append(f"{U_i!r} m/s")
-        changes["development.gas.R_tau_exp"].append(model_pressure_gradient(cell, row["R_tau"]))
-    return changes
+def viscous_drag_case(cell: Cell, row: dict) -> dict:
+    """The scene keys of an E.2 row: ν̿, P_g (the mean of the distributors', which the
+    model's (5.30) splits ±ΔP_g/2 about it), the inner wall speed U_i from
+    St = ρ_s σ² U_i/(18 µ_g H) (the outer wall at rest) and R_τ,exp."""
+    U_i = cell.wall_speed(row["St"], cell.gas(row["Pg_atm"]))
+    return {"flow.mean_volume_fraction": row["nu_bar_cell"], "development.gas.pressure": f"{row['Pg_atm']!r} atm",
+            "walls.inner.velocity": f"{U_i!r} m/s",
+            "development.gas.R_tau_exp": model_pressure_gradient(cell, row["R_tau"])}
 
 
 def viscous_drag_row(cell: Cell, row: dict, case) -> dict:
@@ -309,8 +305,12 @@ def viscous_drag_row(cell: Cell, row: dict, case) -> dict:
                     f"{prefix}_us_cm_s": 100.0 * U * fd["u_FD_over_U"],
                     f"{prefix}_FD_length_deg": 360.0 * fd["length_over_L"]})
         if not state["develops_fully"]:
-            notes.append(f"the {name} region comes within {100 * state['closest_approach']:.2g}% of its fully "
-                         "developed cross section at best, outside the tolerance: still developing slowly")
+            # both carry the flow rate Q*: a large gap is more likely the other branch of that
+            # cross section than a slow approach (docs/design.md)
+            notes.append(f"the {name} region levels off at ν = {fd['nu_FD']:.3g}, "
+                         f"{100 * state['closest_approach']:.2g}% at best from the Chapter 3 cross section the "
+                         f"model pairs with it (ν = {state['nu_FD']:.3g}, the same flow rate): still developing, "
+                         "or that cross section's other branch")
     nu_max = float(np.max(sol.nu))
     if nu_max > JAMMED_FRACTION * cell.nu_c:
         notes.insert(0, f"ν reaches {nu_max:.4f} (ν_c = {cell.nu_c:g}): a nearly jammed layer")
@@ -320,7 +320,7 @@ def viscous_drag_row(cell: Cell, row: dict, case) -> dict:
 
 
 # ------------------------------------------------------------------ running and writing a matrix
-CASES = {"viscous-dissipation": viscous_dissipation_cases, "viscous-drag": viscous_drag_cases}
+CASES = {"viscous-dissipation": viscous_dissipation_case, "viscous-drag": viscous_drag_case}
 ROWS = {"viscous-dissipation": viscous_dissipation_row, "viscous-drag": viscous_drag_row}
 EXPERIMENTS = {e.name: e for e in (VISCOUS_DISSIPATION, VISCOUS_DRAG)}
 
@@ -396,7 +396,7 @@ def run_matrix(name: str, controls: list[dict] | None = None, *, out, executor: 
     experiment = EXPERIMENTS[name]
     cell = Cell.load(experiment.scene)
     controls = controls if controls is not None else default_controls(experiment)
-    changes = CASES[name](cell, controls)
+    changes = paired_changes(CASES[name], cell, controls)
     cases_dir = Path(out) / "cases"
     result = sweep(cell.table, changes, paired=True, executor=executor, workers=workers, scheduler=scheduler,
                    checkpoint=cases_dir)
