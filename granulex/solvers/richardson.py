@@ -6,7 +6,8 @@ difference of two solutions estimates the error of the finer (:func:`richardson`
 error of an extrapolated solution is estimated from a third grid (:func:`extrapolation_error`).
 
 Grids are uniform and nested: the nodes of the coarse grid are every other node of the fine
-one along each axis (``model.common_nodes``).
+one along each axis (``model.common_nodes``); a closed 1-D track (periodic, n nodes for n
+intervals) wraps around.
 """
 
 from __future__ import annotations
@@ -36,8 +37,11 @@ def every_other(a):
 
 
 def nested(fine, coarse) -> bool:
-    """Whether ``coarse`` has the shape of the nodes of a grid twice as coarse as ``fine``'s."""
+    """Whether ``coarse`` has the shape of the nodes of a grid twice as coarse as ``fine``'s
+    (or, in 1-D, of a periodic one: n nodes for n intervals)."""
     fine, coarse = np.shape(fine), np.shape(coarse)
+    if len(fine) == len(coarse) == 1 and fine[0] == 2 * coarse[0]:
+        return True
     return len(fine) == len(coarse) > 0 and all(f == 2 * (c - 1) + 1 for f, c in zip(fine, coarse))
 
 
@@ -53,11 +57,17 @@ def _midpoints(a):
     return mid
 
 
-def upsample(c):
+def upsample(c, periodic: bool = False):
     """A nodal array of the coarse grid interpolated to the nodes of the fine grid: the common
     nodes kept, the midpoints by cubic interpolation along each axis in turn (error O(h⁴) of
-    the array's fourth derivative)."""
+    the array's fourth derivative). ``periodic``: a 1-D array over a closed track (its last
+    node's neighbour is the first), whose midpoints wrap around."""
     out = np.asarray(c, dtype=float)
+    if periodic:
+        new = np.empty(2 * out.shape[0])
+        new[::2] = out
+        new[1::2] = (-np.roll(out, 1) + 9.0 * out + 9.0 * np.roll(out, -1) - np.roll(out, -2)) / 16.0
+        return new
     for axis in range(out.ndim):
         a = np.moveaxis(out, axis, 0) if out.ndim > 1 else out
         new = np.empty((2 * a.shape[0] - 1,) + a.shape[1:])
@@ -70,8 +80,9 @@ def upsample(c):
 def extrapolate_array(fine, coarse, order: float = SCHEME_ORDER):
     """f_h + (f_h − f_2h)/(2^p − 1) at every node of the fine grid: at the common nodes, and with
     the correction (an O(h²) smooth function) interpolated between them (:func:`upsample`)."""
-    fine = np.asarray(fine, dtype=float)
-    return fine + upsample((every_other(fine) - np.asarray(coarse, dtype=float)) / (2.0**order - 1.0))
+    fine, coarse = np.asarray(fine, dtype=float), np.asarray(coarse, dtype=float)
+    periodic = fine.ndim == 1 and fine.shape[0] == 2 * coarse.shape[0]  # n nodes for n intervals
+    return fine + upsample((every_other(fine) - coarse) / (2.0**order - 1.0), periodic)
 
 
 def extrapolate(fine: tuple, coarse: tuple) -> dict:

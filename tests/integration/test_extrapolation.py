@@ -93,3 +93,31 @@ def test_bad_extrapolation_options_are_named():
     assert_scene_error(d, "solver.extrapolate", exact=True)
     d["solver"] = {"extrapolate": True, "points": 32}
     assert granulex.solve(scene_from(d)).extrapolated
+
+
+def test_periodic_upsampling_is_fourth_order_and_wraps_around():
+    """A closed track has n nodes for n intervals: the midpoints of its coarse grid wrap
+    around, and the cubic interpolation's error falls 16-fold per halving."""
+    from granulex.solvers.richardson import nested, upsample
+
+    def error(n):
+        x = np.arange(n) / n
+        fine = np.sin(2 * np.pi * x) + 0.3 * np.cos(4 * np.pi * x)
+        coarse = fine[::2]
+        assert nested(fine, coarse)
+        return float(np.max(np.abs(upsample(coarse, periodic=True) - fine)))
+
+    e = [error(n) for n in (32, 64, 128)]
+    assert 14 < e[0] / e[1] < 18 and 14 < e[1] / e[2] < 18
+
+
+def test_a_closed_development_track_extrapolates_within_the_plain_estimate():
+    """The axisymmetric cell of Fig. 5.7 (periodic in θ, n nodes) extrapolates; the
+    extrapolated profiles differ from the plain ones by about the plain Richardson estimate
+    (the distributors make the scheme first order next to them, so extrapolation gains little
+    there: docs/development.md)."""
+    plain = granulex.solve("development_fig5_7", n=128)
+    extrapolated = granulex.solve("development_fig5_7", n=128, extrapolate=True)
+    assert extrapolated.extrapolated and len(extrapolated.nu) == len(plain.nu) == 128
+    assert 0 < np.max(np.abs(extrapolated.nu - plain.nu)) < 3 * plain.error
+    assert extrapolated.error < 3 * plain.error
