@@ -45,7 +45,8 @@ def add_arguments(name: str, p) -> None:
         p.add_argument("--points", help="grid intervals when SOURCE is a scene")
         p.add_argument("--out", help="output directory (default granulex-out/NAME-measured)")
     elif name == "synth":
-        p.add_argument("source", help="a scene, a solution directory, or a CSV of trajectories (t_s, id, x_m, y_m[, z_m])")
+        p.add_argument("source", help="a scene, a solution directory, a CSV of trajectories (t_s, id, x_m, y_m[, z_m]), "
+                                      "or a LAMMPS dump (*.dump, *.lammpstrj, or a granulex dem --dump-every directory)")
         p.add_argument("--frames", required=True, help="number of frames")
         p.add_argument("--out", required=True, help="output directory")
         p.add_argument("--frame-rate", default="1000/s", help="frame rate with its unit (default 1000/s)")
@@ -56,7 +57,10 @@ def add_arguments(name: str, p) -> None:
         p.add_argument("--blur", default="0.6", help="optics blur, Gaussian σ in pixels (default 0.6)")
         p.add_argument("--seed", default="1", help="random seed (default 1)")
         p.add_argument("--collisions", default="contact", help="contact (hard spheres), poisson (7.9) or none")
-        p.add_argument("--diameter", help="sphere diameter with its unit, for a trajectory CSV")
+        p.add_argument("--diameter", help="sphere diameter with its unit, for a trajectory CSV (or a dump without "
+                                          "its sidecar)")
+        p.add_argument("--length-unit", help="a LAMMPS dump's length unit in SI, e.g. '1 mm' (default: its sidecar)")
+        p.add_argument("--timestep", help="a LAMMPS dump's time step in SI, e.g. '1e-5 s' (default: its sidecar)")
         p.add_argument("--points", help="grid intervals when SOURCE is a scene")
     elif name == "track":
         p.add_argument("frames_dir", metavar="FRAMES_DIR", help="directory of greyscale frames (PNG, TIFF)")
@@ -157,7 +161,7 @@ def synth_command(args) -> int:
                      pixel_size=args.pixel_size,
                      diameter_px=args.diameter_px, width_px=args.width_px, noise=args.noise, blur=args.blur,
                      seed=args.seed, collisions=args.collisions, diameter=args.diameter, points=points,
-                     quiet=_quiet(args))
+                     quiet=_quiet(args), length_unit=args.length_unit, timestep=args.timestep)
     out = Path(args.out)
     print(f"{cam['frames']} frames of {cam['width_px']} × {cam['height_px']} pixels, p = {1e3 * cam['pixel_size_m']:.4g} "
           f"mm (d/p = {cam['diameter_px']:.4g}), F = {cam['frame_rate_per_s']:.4g}/s"

@@ -18,8 +18,11 @@ SOURCE is
   process of rate f_coll (7.9) at their position, each collision drawing a new velocity from
   the local distribution (so the collision error of §6.2.3 is exercised); they reflect at the
   walls and the slab's faces, and the flow is periodic in x beyond the view;
-- or particle trajectories: a CSV with columns t_s, id, x_m, y_m (and z_m, the depth of the
-  centre behind the window, default d/2), interpolated linearly to the frame times.
+- or particle trajectories, interpolated linearly to the frame times: a CSV with columns t_s,
+  id, x_m, y_m (and z_m, the depth of the centre behind the window, default d/2), or a LAMMPS
+  text dump (``*.dump``, ``*.lammpstrj``, or a ``granulex dem --dump-every`` output directory
+  holding one) put in SI and granulex's axes by its sidecar (:mod:`granulex.io.lammps_dump`),
+  periodic axes of its box followed through the wrap.
 
 Frames are rendered and written one at a time (memory does not grow with N).
 """
@@ -35,6 +38,7 @@ import numpy as np
 from attrs import define
 
 from ...core.errors import OptionError
+from ...io.lammps_dump import is_dump, read_lammps_dump
 from . import errors as E
 from . import options as opt
 from .profile import FlowProfile
@@ -301,10 +305,16 @@ class SolutionSource:
 
 
 class TrajectorySource:
-    """Particle trajectories from a CSV (t_s, id, x_m, y_m[, z_m]) at the frame times."""
+    """Particle trajectories (a CSV of t_s, id, x_m, y_m[, z_m], or a LAMMPS dump) at the frame
+    times. ``periods`` gives each axis's periodic (lo, length) [m] or None: a step between two
+    samples is then the nearest image's (a sphere leaving a periodic cell is not drawn
+    crossing it) and the interpolated centre is wrapped back into the cell."""
 
-    def __init__(self, data, spec: ImageSpec):
+    def __init__(self, data, spec: ImageSpec, periods=(None, None, None)):
         self.spec, self.data = spec, data  # (t, id, xyz) of read_trajectories
+        self.lo = np.array([p[0] if p else 0.0 for p in periods])
+        self.length = np.array([p[1] if p else 1.0 for p in periods])
+        self.periodic = np.array([bool(p) for p in periods])
 
     def frames(self, n_frames: int):
         t, ids, xyz = self.data
@@ -320,9 +330,12 @@ class TrajectorySource:
                 if not tt[0] <= tk <= tt[-1]:
                     continue
                 b = min(max(int(np.searchsorted(tt, tk, side="right")), 1), len(tt) - 1)
-                v = (pp[b] - pp[b - 1]) / (tt[b] - tt[b - 1])
+                step = pp[b] - pp[b - 1]
+                step -= self.periodic * self.length * np.round(step / self.length)
+                v = step / (tt[b] - tt[b - 1])
+                p = pp[b - 1] + v * (tk - tt[b - 1])
                 rows_id.append(i)
-                rows_p.append(pp[b - 1] + v * (tk - tt[b - 1]))
+                rows_p.append(np.where(self.periodic, self.lo + np.mod(p - self.lo, self.length), p))
                 rows_v.append(v)
             n = len(rows_id)
             yield (tk, np.array(rows_id, dtype=np.int64), np.array(rows_p).reshape(n, 3),
@@ -360,14 +373,16 @@ def synthesize(source, out_dir, *, frames: int, frame_rate="1000/s", pixel_size=
                width_px: int | None = None, noise: float = 3.0, blur: float = 0.6, seed: int = 1,
                collisions: str = "contact",
                diameter=None, lighting: Lighting = Lighting(), points: int | None = None, quiet: bool = False,
-               images: bool = True) -> dict:
+               images: bool = True, length_unit=None, timestep=None) -> dict:
     """Render ``frames`` frames of ``source`` to ``out_dir`` (see the module docstring).
 
     ``pixel_size`` (a length, e.g. "0.0588 mm") or ``diameter_px`` (pixels per sphere
     diameter; default 34, Fig. 6.1); ``frame_rate`` (e.g. "1000/s"); ``noise`` grey levels
     rms; ``blur`` the optics' Gaussian σ in pixels; ``collisions`` "contact", "poisson" or
     "none" (see :class:`SolutionSource`); ``diameter`` (a length) is
-    needed for a trajectory CSV; ``images`` False writes the truth alone (no frames, and no
+    needed for a trajectory CSV, and for a LAMMPS dump without a sidecar, which needs
+    ``length_unit`` (one LAMMPS length, e.g. "1 mm") and ``timestep`` (one step, e.g.
+    "1e-5 s") too; ``images`` False writes the truth alone (no frames, and no
     visible fractions: nothing is marked unoccluded), for studies of the motion itself. Returns
     the camera description written to camera.json.
     """
@@ -378,11 +393,24 @@ def synthesize(source, out_dir, *, frames: int, frame_rate="1000/s", pixel_size=
     noise = opt.nonnegative("--noise", noise, "sensor noise in grey levels rms")
     blur = opt.nonnegative("--blur", blur, "the optics blur in pixels (Gaussian σ)")
     width = None if width_px is None else opt.count("--width-px", width_px, "the image width in pixels", minimum=16)
-    trajectories = str(source).lower().endswith(".csv")
+    dump = not isinstance(source, FlowProfile) and is_dump(source)
+    trajectories = dump or str(source).lower().endswith(".csv")
+    if not dump and (length_unit is not None or timestep is not None):
+        raise OptionError("--length-unit" if length_unit is not None else "--timestep", length_unit or timestep,
+                          "a LAMMPS dump as SOURCE (these options give its units)")
+    if dump:
+        L = None if length_unit is None else opt.length("--length-unit", length_unit)
+        dt = None if timestep is None else opt.quantity("--timestep", timestep, "[time]",
+                                                        "a positive time step with its unit, e.g. '1e-5 s'")
+        data = read_lammps_dump(source, length_unit=L, timestep=dt)
+        periods = data.periods
+        if diameter is None and data.diameter is None:
+            raise OptionError("--diameter", None, f"the sphere diameter with its unit (e.g. '2 mm'): {data.path} has no "
+                                                  f"sidecar giving it")
     if trajectories:
-        if diameter is None:
+        if diameter is None and not dump:
             raise OptionError("--diameter", None, "the sphere diameter with its unit (e.g. '2 mm') for a trajectory CSV")
-        d = opt.length("--diameter", diameter)
+        d = opt.length("--diameter", diameter) if diameter is not None else data.diameter
         profile = None
     else:
         profile = source if isinstance(source, FlowProfile) else FlowProfile.load(source, points=points)
@@ -393,7 +421,7 @@ def synthesize(source, out_dir, *, frames: int, frame_rate="1000/s", pixel_size=
         d / opt.positive("--diameter-px", 34 if diameter_px is None else diameter_px, "pixels per sphere diameter")
     rng = np.random.default_rng(opt.count("--seed", seed, "a random seed", minimum=0))
     if trajectories:
-        t, ids, xyz = read_trajectories(source, d)
+        t, ids, xyz = (data.t, data.ids, data.xyz) if dump else read_trajectories(source, d)
         x_left, y_top = xyz[:, 0].min() - 0.5 * d, xyz[:, 1].max() + 0.5 * d
         height = int(math.ceil((xyz[:, 1].max() - xyz[:, 1].min() + d) / p))
         width = width or int(math.ceil((xyz[:, 0].max() - xyz[:, 0].min() + d) / p))
@@ -406,7 +434,7 @@ def synthesize(source, out_dir, *, frames: int, frame_rate="1000/s", pixel_size=
     if spec.width * spec.height > 4096 * 4096:
         raise OptionError("--pixel-size", p, f"a pixel size giving at most 4096 × 4096 pixels (this gives "
                                             f"{spec.width} × {spec.height})")
-    src = TrajectorySource((t, ids, xyz), spec) if trajectories else \
+    src = TrajectorySource((t, ids, xyz), spec, periods if dump else (None, None, None)) if trajectories else \
         SolutionSource(profile, spec, rng, opt.choice("--collisions", collisions, COLLISION_MODES))
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
