@@ -48,11 +48,12 @@ def dem_command(args) -> int:
           f"{case.Lz:.4g} sigma (H between flow boundaries), dt = {case.dt:.3g} sigma/U, "
           f"{args.time:g} sigma/U ({round(args.time / case.dt):,} steps)")
     record = run_case(case, out, duration=args.time, equilibrate=args.equilibrate, blocks=args.blocks,
-                      sample_interval=args.sample_interval, initial=initial, progress=not quiet())
+                      sample_interval=args.sample_interval, initial=initial, progress=not quiet(),
+                      dump_every=args.dump_every)
     reduced = reduce(record)
     options = {"time": args.time, "particles": args.particles, "size": args.size, "equilibrate": args.equilibrate,
                "blocks": args.blocks, "sample-interval": args.sample_interval, "overlap": args.overlap,
-               "impact-speed": args.impact_speed, "seed": args.seed}
+               "impact-speed": args.impact_speed, "seed": args.seed, "dump-every": args.dump_every}
     command = " ".join(["granulex dem", str(args.scene), "--out", str(args.out)]
                        + [f"--{k} {v}" for k, v in options.items() if v is not None])
     # the start matters: a dense, dissipative cell still remembers it after 500 σ/U
@@ -72,7 +73,8 @@ def dem_command(args) -> int:
         drifting = [k for k, s in reduced["steadiness"]["quantities"].items() if not s["steady"]]
         print(f"  warning: not steady ({', '.join(drifting)} drift beyond "
               f"{reduced['steadiness']['criterion']}); run longer (--time)")
-    print(f"  wrote {out / 'dem_profiles.csv'}, {out / 'dem_summary.json'}, {out / 'dem_profiles.png'}")
+    print(f"  wrote {out / 'dem_profiles.csv'}, {out / 'dem_summary.json'}, {out / 'dem_profiles.png'}"
+          + (f", {out / record['dump']['file']} (and its sidecar .json)" if "dump" in record else ""))
     return 0
 
 
@@ -106,6 +108,9 @@ def add_parsers(sub) -> None:
                      help="impact speed in U that sets the stiffness (default 0.5: the walls' speed about the "
                           "mid-plane)")
     dem.add_argument("--seed", type=int, default=1)
+    dem.add_argument("--dump-every", type=_positive(int), default=None, metavar="N",
+                     help="write the flow spheres' positions every N steps of production as a LAMMPS dump "
+                          "(trajectories.dump, with the sidecar trajectories.json giving its units and axes)")
     dem.set_defaults(func=dem_command)
     cmp = sub.add_parser("compare", help="tabulate and plot a continuum solution against a DEM run")
     cmp.add_argument("dem_dir", help="output directory of granulex dem")

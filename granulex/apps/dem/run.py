@@ -20,6 +20,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ...core.errors import SceneError
+from ...io.lammps_dump import write_sidecar
 from .engine import load_lammps
 from .setup import WALL_MASS, DemCase, flow_sphere_centres, lammps_commands, lammps_wall_commands, wall_sphere_centres
 
@@ -127,12 +128,20 @@ def max_overlap(case: DemCase, x_flow, x_walls) -> float:
     return worst
 
 
+DUMP_FILE = "trajectories.dump"
+
+
 def run_case(case: DemCase, out_dir, *, duration: float, equilibrate: float = 0.4, blocks: int = 8,
-             sample_interval: float = 0.05, initial=None, progress: bool = True) -> dict:
+             sample_interval: float = 0.05, initial=None, progress: bool = True, dump_every: int | None = None) -> dict:
     """Run the cell for ``duration`` σ/U (the first fraction ``equilibrate`` of it discarded),
     sampling every ``sample_interval`` σ/U into ``blocks`` production blocks; writes
     ``in.lammps``, ``log.lammps`` and ``dem_blocks.json`` to ``out_dir`` and returns the raw
-    record (what :func:`granulex.apps.dem.reduce.reduce` reads)."""
+    record (what :func:`granulex.apps.dem.reduce.reduce` reads). With ``dump_every`` N,
+    LAMMPS also writes the flow spheres' positions every N steps of production to
+    ``trajectories.dump`` (``dump custom``: id x y z), with its sidecar ``trajectories.json``
+    (:mod:`granulex.io.lammps_dump`)."""
+    if dump_every is not None and dump_every < 1:
+        raise SceneError("--dump-every", dump_every, "a positive number of time steps")
     if not 0.0 <= equilibrate < 1.0:
         raise SceneError("--equilibrate", equilibrate, "a fraction of the run in [0, 1)")
     if blocks < 2:
@@ -166,7 +175,11 @@ def run_case(case: DemCase, out_dir, *, duration: float, equilibrate: float = 0.
     started = clock.perf_counter()
     lmp.command("run 0")
     for k in range(n_samples):
-        lmp.command(f"run {every} pre no post no")
+        if k == n_equil and dump_every:
+            _start_dump(lmp, case, out, dump_every)
+            record["dump"] = {"file": DUMP_FILE, "every_steps": dump_every, "first_step": k * every}
+        # a run after a new dump command sets up again (pre yes) so that LAMMPS opens it
+        lmp.command(f"run {every} pre {'yes' if k == n_equil and dump_every else 'no'} post no")
         force = np.array([lmp.extract_fix("wallforce", 0, 1, i) for i in range(4)])
         if k >= n_equil:
             # LAMMPS reorders its atoms (spatial sorting): read the types with the positions
@@ -187,9 +200,29 @@ def run_case(case: DemCase, out_dir, *, duration: float, equilibrate: float = 0.
     record["wall_time_s"] = clock.perf_counter() - started
     record["time_steps"] = total_steps
     record["simulated_time"] = total_steps * case.dt
+    if dump_every:
+        lmp.command("undump trajectories")  # closes (flushes) the file
     lmp.close()
     (out / "dem_blocks.json").write_text(json.dumps(record))
     return record
+
+
+def _start_dump(lmp, case: DemCase, out: Path, every: int) -> None:
+    """LAMMPS writes the flow spheres' positions (wrapped into the periodic cell, sorted by id)
+    every ``every`` steps from now on; the sidecar says what the numbers are in SI: lengths in
+    σ, times in σ/U (LAMMPS lj units of this cell), granulex's axes being LAMMPS's (x the flow
+    direction, y normal to the walls, from the bottom wall's bump centres, z periodic)."""
+    path = out / DUMP_FILE
+    lmp.command(f"dump trajectories flow custom {every} \"{path}\" id x y z")
+    lmp.command("dump_modify trajectories sort id format float %.10g")
+    sigma, U = case.scales["sigma_m"], case.scales["U_m_per_s"]
+    y0, y1 = case.y_flow
+    write_sidecar(path, length_unit_m=sigma, time_unit_s=sigma / U, timestep=case.dt, dump_every=every,
+                  diameter=1.0, axes={"x": "x", "y": "y", "z": "z"},
+                  notes={"lammps_units": "lj (sigma = m = U = 1)", "group": "flow spheres (LAMMPS type 1)",
+                         "axes_meaning": {"x": "streamwise, periodic", "y": "wall-normal, 0 at the bottom wall's bump "
+                                          "centres", "z": "depth, periodic"},
+                         "flow_boundaries_y": [y0, y1], "title": case.title})
 
 
 def _overlap_now(case, x, types) -> float:
