@@ -176,3 +176,50 @@ def test_without_lammps_the_dem_command_says_how_to_install(tmp_path, capsys, mo
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and 'pip install "granulex[dem]"' in err
     assert not (tmp_path / "o").exists()
+
+
+@needs_lammps
+def test_dem_dump_is_a_synth_source_whose_frames_are_the_dump(tmp_path, capsys):
+    """granulex dem --dump-every N: LAMMPS writes the flow spheres every N production steps, the
+    sidecar puts them in SI; granulex synth of the output directory draws them where the dump
+    has them (frames at the dump's instants)."""
+    from tests.integration.test_cli import _write
+
+    scene = _write(tmp_path, cell())
+    out = tmp_path / "dem"
+    assert main(["--quiet", "dem", str(scene), "--out", str(out), "--time", "4", "--particles", "100", "--blocks", "2",
+                 "--dump-every", "200"]) == 0
+    summary = json.loads((out / "dem_summary.json").read_text())
+    side = json.loads((out / "trajectories.json").read_text())
+    # σ = 1 mm, U = 1 m/s: the cell's lj units in SI, and its time step
+    assert side["length_unit_m"] == 1e-3 and side["time_unit_s"] == pytest.approx(1e-3)
+    assert side["timestep"] == summary["case"]["dt_over_sigma_per_U"] and side["diameter_m"] == 1e-3
+    assert side["axes"] == {"x": "x", "y": "y", "z": "z"} and side["dump_every_steps"] == 200
+    frames = {}  # step -> {id: (x, y, z)} in σ, read here from the documented text format
+    for chunk in (out / "trajectories.dump").read_text().split("ITEM: TIMESTEP\n")[1:]:
+        lines = chunk.splitlines()
+        assert lines[7] == "ITEM: ATOMS id x y z"
+        frames[int(lines[0])] = {int(r.split()[0]): tuple(map(float, r.split()[1:])) for r in lines[8:]}
+    steps = sorted(frames)
+    assert set(np.diff(steps)) == {200} and len(steps) >= 50  # production only: about 70 % of the run
+    n = summary["case"]["flow_spheres"]
+    assert all(sorted(f) == list(range(1, n + 1)) for f in frames.values())  # the flow spheres, no wall sphere
+    x = np.array([p for f in frames.values() for p in f.values()])
+    # wrapped into the periodic cell (LAMMPS wraps at re-neighbouring: at most the skin, 0.2σ, beyond a face)
+    assert -0.2 < x[:, 0].min() < 0.5 and summary["case"]["Lx_over_sigma"] - 0.5 < x[:, 0].max() < \
+        summary["case"]["Lx_over_sigma"] + 0.2
+    y0, y1 = 1.0, 7.0  # the flow boundaries (sphere centres) of this cell, in σ from the bottom bump centres
+    assert y0 - 0.5 < x[:, 1].min() and x[:, 1].max() < y1 + 0.5
+    F = 1.0 / (side["timestep_s"] * 200)
+    syn = tmp_path / "syn"
+    assert main(["--quiet", "synth", str(out), "--frames", "4", "--out", str(syn), "--frame-rate", f"{F!r}/s",
+                 "--diameter-px", "10"]) == 0
+    with open(syn / "truth.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 4 * n and len(list(syn.glob("frame_*.png"))) == 4
+    for r in rows:
+        p = frames[steps[int(r["frame"])]][int(r["id"])]
+        assert float(r["x_m"]) == pytest.approx(1e-3 * p[0], rel=1e-7, abs=1e-12)
+        assert float(r["y_m"]) == pytest.approx(1e-3 * p[1], rel=1e-7, abs=1e-12)
+        assert float(r["z_over_d"]) == pytest.approx(p[2], abs=1e-4)
+        assert float(r["t_s"]) == pytest.approx(steps[int(r["frame"])] * side["timestep_s"], rel=1e-8)  # %.9g

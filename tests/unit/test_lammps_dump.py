@@ -152,29 +152,31 @@ def test_a_bad_sidecar_is_one_line_naming_it(tmp_path, capsys, sidecar, fault):
     assert len(err) == 1 and "cell.json" in err[0] and fault in err[0], err
 
 
-def test_synth_frames_of_a_dump_follow_spheres_through_the_periodic_wrap(tmp_path):
-    """Frames at the dump's steps and halfway between: truth positions are the dump's, and
-    halfway the linear interpolation, across the periodic boundary by the nearest image."""
+def test_synth_frames_of_a_dump_follow_spheres_across_a_periodic_face(tmp_path):
+    """Frames at the dump's steps and at quarters between them: truth positions are the dump's,
+    and between samples the linear interpolation, across a periodic face by the nearest image,
+    placed from the nearer sample (halfway: the earlier)."""
     path = write_dump(tmp_path, sidecar=False)
-    # one step 10 µs, dumps every 100 steps = 1 ms: 2000 frames/s puts frames on and between them
+    # one step 10 µs, dumps every 100 steps = 1 ms: 4000 frames/s puts frames on and between them
     assert _synth(tmp_path, path, "--length-unit", "1 mm", "--timestep", "1e-5 s", "--diameter", "1 mm",
-                  "--frame-rate", "2000/s", "--frames", "5") == 0
+                  "--frame-rate", "4000/s", "--frames", "9") == 0
     with open(tmp_path / "syn" / "truth.csv") as fh:
         rows = list(csv.DictReader(fh))
     got = {(int(r["frame"]), int(r["id"])): (float(r["x_m"]), float(r["y_m"]), float(r["t_s"])) for r in rows}
-    for k in range(5):
-        a, b = divmod(k, 2)
+    box = np.array([10.0, 8.0])  # LAMMPS x and y are periodic
+    for k in range(9):
+        a, q = divmod(k, 4)
         for i in ATOMS:
-            p0 = np.array(ATOMS[i][a])
-            if b:  # halfway: the mean of the nearest images (x periodic with length 10)
-                step = np.array(ATOMS[i][a + 1]) - p0
-                step[:2] -= np.array([10.0, 8.0]) * np.round(step[:2] / np.array([10.0, 8.0]))
-                p0 = p0 + 0.5 * step
-                p0[0] %= 10.0
+            p = np.array(ATOMS[i][a])[:2]
+            if q:
+                step = np.array(ATOMS[i][a + 1])[:2] - p
+                step -= box * np.round(step / box)
+                p = p + q / 4 * step if q <= 2 else np.array(ATOMS[i][a + 1])[:2] - (1 - q / 4) * step
             x, y, t = got[(k, i)]
-            assert t == pytest.approx(1e-3 + 0.5e-3 * k, rel=1e-12)
-            assert (x, y) == pytest.approx((1e-3 * p0[0], 1e-3 * p0[1]), rel=1e-9, abs=1e-15), (k, i)
-    # atom 4 halfway through the wrap: at x = 9.75 + 0.375 - 10 = 0.125 (not at the mean 5.125)
-    assert got[(3, 4)][0] == pytest.approx(0.125e-3)
+            assert t == pytest.approx(1e-3 + 0.25e-3 * k, rel=1e-12)
+            assert (x, y) == pytest.approx(tuple(1e-3 * p), rel=1e-9, abs=1e-15), (k, i)
+    # atom 4 leaving through x = 10: from x = 9.75 a quarter on at 9.9375, halfway at 10.125 (just
+    # beyond the face), then at 0.3125 on the far side (never in the middle of the cell, near 5)
+    assert [got[(k, 4)][0] for k in (5, 6, 7)] == pytest.approx([9.9375e-3, 10.125e-3, 0.3125e-3])
     camera = json.loads((tmp_path / "syn" / "camera.json").read_text())
     assert camera["diameter_m"] == 1e-3 and camera["source"] == str(path)

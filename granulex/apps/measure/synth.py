@@ -22,7 +22,7 @@ SOURCE is
   id, x_m, y_m (and z_m, the depth of the centre behind the window, default d/2), or a LAMMPS
   text dump (``*.dump``, ``*.lammpstrj``, or a ``granulex dem --dump-every`` output directory
   holding one) put in SI and granulex's axes by its sidecar (:mod:`granulex.io.lammps_dump`),
-  periodic axes of its box followed through the wrap.
+  a sphere crossing a periodic face of its box followed by the nearest image.
 
 Frames are rendered and written one at a time (memory does not grow with N).
 """
@@ -307,12 +307,12 @@ class SolutionSource:
 class TrajectorySource:
     """Particle trajectories (a CSV of t_s, id, x_m, y_m[, z_m], or a LAMMPS dump) at the frame
     times. ``periods`` gives each axis's periodic (lo, length) [m] or None: a step between two
-    samples is then the nearest image's (a sphere leaving a periodic cell is not drawn
-    crossing it) and the interpolated centre is wrapped back into the cell."""
+    samples is then the nearest image's, so a sphere leaving a periodic cell is not drawn
+    crossing it; between samples it is placed from the nearer one (a little beyond the cell's
+    face, as LAMMPS's own positions are between re-neighbourings, or already on the far side)."""
 
     def __init__(self, data, spec: ImageSpec, periods=(None, None, None)):
         self.spec, self.data = spec, data  # (t, id, xyz) of read_trajectories
-        self.lo = np.array([p[0] if p else 0.0 for p in periods])
         self.length = np.array([p[1] if p else 1.0 for p in periods])
         self.periodic = np.array([bool(p) for p in periods])
 
@@ -333,9 +333,9 @@ class TrajectorySource:
                 step = pp[b] - pp[b - 1]
                 step -= self.periodic * self.length * np.round(step / self.length)
                 v = step / (tt[b] - tt[b - 1])
-                p = pp[b - 1] + v * (tk - tt[b - 1])
+                a = b if tt[b] - tk < tk - tt[b - 1] else b - 1  # from the nearer sample (its own image)
                 rows_id.append(i)
-                rows_p.append(np.where(self.periodic, self.lo + np.mod(p - self.lo, self.length), p))
+                rows_p.append(pp[a] + v * (tk - tt[a]))
                 rows_v.append(v)
             n = len(rows_id)
             yield (tk, np.array(rows_id, dtype=np.int64), np.array(rows_p).reshape(n, 3),
