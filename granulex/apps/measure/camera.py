@@ -308,7 +308,7 @@ def measure_solution(source, camera: Camera, *, frames: int | None = None, view_
     In each strip the camera samples spheres in proportion to ν(y); each point carries the
     local distribution (6.6) with u(y), T(y), ∂u/∂y, and is measured by
     :func:`~granulex.apps.measure.errors.measured_moments` (collisions at α = f_coll/F with
-    f_coll of (6.24), or the profile's measured one, pixels (6.20), the tracking window |ṽ| ≤ L_tr F); the strip's statistics
+    f_coll of (6.24), or the profile's measured one, pixels (6.20), the tracking window abs(ṽ) ≤ L_tr F); the strip's statistics
     pool its points weighted by ν and the tracked fraction, so the mean-velocity gradient
     across the strip enters as (6.35) does. Each contribution is also computed alone. With
     ``frames``, the expected number of velocity samples (spheres within a diameter of the

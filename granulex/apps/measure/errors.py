@@ -99,7 +99,7 @@ def jenkins_richman_pdf(Cx, Cy, T, d_shear=0.0, G=1.0):
     """Eq. (6.6): f(C_x, C_y) = (1 - √(2/π) (dB/T^{3/2}) C_x (∂u_x/∂y) C_y) exp(-(C_x² + C_y²)/2T)/(2πT),
     the in-plane fluctuation velocities of slightly inelastic spheres (Jenkins & Richman 1988),
     first order in the shear; isotropic: ∫∫ C_x² f = ∫∫ C_y² f = T. Valid while
-    |k| C_x C_y < 1 (it turns negative beyond: a first-order expansion)."""
+    abs(k) C_x C_y < 1 (it turns negative beyond: a first-order expansion)."""
     k = shear_coefficient(T, d_shear, G)
     return (1.0 - k * Cx * Cy) * np.exp(-(Cx**2 + Cy**2) / (2.0 * T)) / (2.0 * math.pi * T)
 
@@ -244,7 +244,7 @@ def circle_window(u_x, T, U_tr, d_shear=0.0, G=1.0) -> WindowMoments:
 # ------------------------------------------------------------------ (6.13)-(6.24)
 def pixel_difference_pdf(eta):
     """Eq. (6.16): the density of η = ξ₁ - ξ₀ for ξ₀, ξ₁ independent and uniform on [-1, 1]
-    (a triangle on [-2, 2]: ½ - |η|/4); <η> = 0, <η²> = 2/3."""
+    (a triangle on [-2, 2]: ½ - abs(η)/4); <η> = 0, <η²> = 2/3."""
     eta = np.asarray(eta, dtype=float)
     return np.where(np.abs(eta) <= 2.0, 0.5 - 0.25 * np.abs(eta), 0.0)
 
@@ -364,7 +364,7 @@ def measured_moments(u_x, T, *, U_tr, pixel_noise=0.0, alpha=0.0, d_shear=0.0, G
     The velocity a tracker sees is the displacement over Δt: collisions blur it to
     T (1 - α/3) (6.30; ``collisions="poisson"`` for :func:`poisson_collision_factor`, "none"),
     pixels add ``pixel_noise`` = (pF)²/6 (6.20) to each component, and the tracker keeps the
-    displacements shorter than L_tr, |ṽ| ≤ U_tr (``window`` "circle", 6.5, or the square
+    displacements shorter than L_tr, abs(ṽ) ≤ U_tr (``window`` "circle", 6.5, or the square
     "rectangle", 6.7; U_tr = ∞ keeps everything) — applied in that order to a Gaussian of that variance whose C_x C_y
     correlation is the one of (6.6), averaged by the collisions. Each error alone is its own
     equation: pixel_noise = 0, alpha = 0 gives (6.9)-(6.12); U_tr → ∞ gives T(1 - α/3) + (pF)²/6.
