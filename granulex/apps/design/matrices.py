@@ -19,6 +19,7 @@ from __future__ import annotations
 import csv
 import itertools
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -41,8 +42,9 @@ GAS_TEMPERATURE = "293.15 K"  # the cell's air (the bundled scene's)
 @define(frozen=True)
 class Experiment:
     """One series of Appendix E: its control columns, the default grid of each control (the
-    thesis's ranges), the columns of its table, the file it is written to and the bundled
-    scene of its cell."""
+    thesis's ranges), the columns of its table, the file it is written to, the bundled scene
+    of its cell, the scene keys of a control row (``case(cell, row)``), the columns of a
+    solved row (``row(cell, row, case)``) and the further columns its markdown table shows."""
 
     name: str
     controls: tuple
@@ -50,26 +52,9 @@ class Experiment:
     columns: tuple
     table: str
     scene: str
-
-
-VISCOUS_DISSIPATION = Experiment(
-    "viscous-dissipation", ("nu_bar", "St", "Pg_atm"),
-    # ν̄ over the gas closures' fitted range 0.1-0.4 (4.7); St from where the gas dominates the
-    # fluctuation energy to the dry limit of Fig. 7.1; Pg down to ε_m = 9.76 λ_g/σ ≈ 0.0065 and
-    # Re_T well below 1 (§7.2.2: "partially evacuating the cell")
-    {"nu_bar": (0.1, 0.2, 0.3, 0.4), "St": (10.0, 30.0, 100.0, 300.0, 1000.0), "Pg_atm": (0.05, 0.2, 1.0)},
-    ("nu_bar", "St", "Pg_atm", "Ui_cm_s", "sqrtT_cm_s", "Re_T", "St_local", "St_cr", "F_min_fps", "N_min"),
-    "table1", "gas_cell_appendix_e")
-
-VISCOUS_DRAG = Experiment(
-    "viscous-drag", ("nu_bar_cell", "St", "R_tau", "Pg_atm"),
-    # ν̿ inside the gas closures' range 0.1-0.4 in both regions (the gas compacts the counter
-    # flow); St around those of Figs. 5.11-5.13 (400, 1000) and down to 100; R_τ around Fig.
-    # 5.11's 0.008, where a layer of the counter flow packs at larger values
-    {"nu_bar_cell": (0.2, 0.3), "St": (100.0, 400.0, 1000.0), "R_tau": (0.002, 0.008), "Pg_atm": (1.0,)},
-    ("nu_bar_cell", "St", "R_tau", "Pg_atm", "Ui_cm_s", "co_nu_FD", "co_sqrtT_FD_cm_s", "co_ug_cm_s", "cf_nu_FD",
-     "cf_sqrtT_FD_cm_s", "cf_ug_cm_s"),
-    "drag", "development_cell_appendix_e")
+    case: Callable
+    row: Callable
+    shown: tuple = ()
 
 
 def default_controls(experiment: Experiment) -> list[dict]:
@@ -155,6 +140,15 @@ class Cell:
         """U = 18 µ_g H St/(ρ_s σ²) [m/s]: U = U_i − U_o in E.1, U_i in E.2."""
         return 18.0 * gas.viscosity * self.gap * St / (self.particle_density * self.diameter**2)
 
+    def jammed(self, sol) -> list[str]:
+        """The note of a solved profile whose ν exceeds JAMMED_FRACTION of ν_c (or none): a
+        solution of the equations, not of the flow they describe."""
+        nu_max = float(np.max(sol.nu))
+        if nu_max <= JAMMED_FRACTION * self.nu_c:
+            return []
+        return [f"ν reaches {nu_max:.4f} (ν_c = {self.nu_c:g}): a nearly jammed layer, outside the kinetic theory "
+                "and the gas closures; another branch may exist at these controls"]
+
     def cross_section_average(self, sol, column: str) -> float:
         """The area average over the cell's cross section, ∫ f r dr / ∫ r dr (the 1-D model is
         already the side-wall average)."""
@@ -204,13 +198,6 @@ def minimum_frame_rate(cell: Cell, sol, tolerance: float = FRAME_RATE_TOLERANCE,
 
 
 # ------------------------------------------------------------------ E.1: viscous dissipation
-def paired_changes(case, cell: Cell, controls: list[dict]) -> dict:
-    """The swept scene keys of a matrix, paired: for each key, its value at every control
-    row, from ``case(cell, row)`` (the scene keys of one row)."""
-    rows = [case(cell, row) for row in controls]
-    return {key: [r[key] for r in rows] for key in rows[0]}
-
-
 def viscous_dissipation_case(cell: Cell, row: dict) -> dict:
     """The scene keys of an E.1 row: ν̄, P_g and the wall speeds U_i = −U_o = U/2 from
     St = ρ_s σ² U/(18 µ_g H)."""
@@ -230,10 +217,7 @@ def viscous_dissipation_row(cell: Cell, row: dict, case) -> dict:
     out["sqrtT_simple_shear_cm_s"] = 100.0 * cell.point(row["nu_bar"], U, gas).sqrtT
     sol = case.solution
     notes = list(case.warnings)
-    nu_max, nu_c = float(np.max(sol.nu)), cell.nu_c
-    if nu_max > JAMMED_FRACTION * nu_c:  # a solution of the equations, not of the flow they describe
-        notes.insert(0, f"ν reaches {nu_max:.4f} (ν_c = {nu_c:g}): a nearly jammed layer, outside the kinetic "
-                        "theory and the gas closures; another branch may exist at these controls")
+    notes = cell.jammed(sol) + notes
     sqrtT = cell.cross_section_average(sol, "sqrtT_m_per_s")
     F_min = minimum_frame_rate(cell, sol)
     point = cell.point(row["nu_bar"], U, gas, fluctuation_velocity=sqrtT, frame_rate=F_min)
@@ -311,18 +295,45 @@ def viscous_drag_row(cell: Cell, row: dict, case) -> dict:
                          f"{100 * state['closest_approach']:.2g}% at best from the Chapter 3 cross section the "
                          f"model pairs with it (ν = {state['nu_FD']:.3g}, the same flow rate): still developing, "
                          "or that cross section's other branch")
-    nu_max = float(np.max(sol.nu))
-    if nu_max > JAMMED_FRACTION * cell.nu_c:
-        notes.insert(0, f"ν reaches {nu_max:.4f} (ν_c = {cell.nu_c:g}): a nearly jammed layer")
+    notes = cell.jammed(sol) + notes
     out.update(Q_star=summary["Q_star"], R_tau_exp_model=summary["gas"]["R_tau_exp"], status="solved",
                message="; ".join(dict.fromkeys(notes + list(case.warnings))))
     return out
 
 
-# ------------------------------------------------------------------ running and writing a matrix
-CASES = {"viscous-dissipation": viscous_dissipation_case, "viscous-drag": viscous_drag_case}
-ROWS = {"viscous-dissipation": viscous_dissipation_row, "viscous-drag": viscous_drag_row}
+# ------------------------------------------------------------------ the two series
+VISCOUS_DISSIPATION = Experiment(
+    "viscous-dissipation", ("nu_bar", "St", "Pg_atm"),
+    # ν̄ over the gas closures' fitted range 0.1-0.4 (4.7); St from where the gas dominates the
+    # fluctuation energy to the dry limit of Fig. 7.1; Pg down to ε_m = 9.76 λ_g/σ ≈ 0.0065 and
+    # Re_T well below 1 (§7.2.2: "partially evacuating the cell")
+    {"nu_bar": (0.1, 0.2, 0.3, 0.4), "St": (10.0, 30.0, 100.0, 300.0, 1000.0), "Pg_atm": (0.05, 0.2, 1.0)},
+    ("nu_bar", "St", "Pg_atm", "Ui_cm_s", "sqrtT_cm_s", "Re_T", "St_local", "St_cr", "F_min_fps", "N_min"),
+    "table1", "gas_cell_appendix_e", viscous_dissipation_case, viscous_dissipation_row,
+    shown=("sqrtT_simple_shear_cm_s",))
+
+VISCOUS_DRAG = Experiment(
+    "viscous-drag", ("nu_bar_cell", "St", "R_tau", "Pg_atm"),
+    # ν̿ inside the gas closures' range 0.1-0.4 in both regions (the gas compacts the counter
+    # flow); St around those of Figs. 5.11-5.13 (400, 1000) and down to 100; R_τ around Fig.
+    # 5.11's 0.008, where a layer of the counter flow packs at larger values
+    {"nu_bar_cell": (0.2, 0.3), "St": (100.0, 400.0, 1000.0), "R_tau": (0.002, 0.008), "Pg_atm": (1.0,)},
+    ("nu_bar_cell", "St", "R_tau", "Pg_atm", "Ui_cm_s", "co_nu_FD", "co_sqrtT_FD_cm_s", "co_ug_cm_s", "cf_nu_FD",
+     "cf_sqrtT_FD_cm_s", "cf_ug_cm_s"),
+    "drag", "development_cell_appendix_e", viscous_drag_case, viscous_drag_row,
+    shown=("co_develops_fully", "cf_develops_fully"))
+
 EXPERIMENTS = {e.name: e for e in (VISCOUS_DISSIPATION, VISCOUS_DRAG)}
+
+
+# ------------------------------------------------------------------ running and writing a matrix
+def paired_changes(case, cell: Cell, controls: list[dict]) -> dict:
+    """The swept scene keys of a matrix, paired: for each key, its value at every control
+    row, from ``case(cell, row)`` (the scene keys of one row)."""
+    rows = [case(cell, row) for row in controls]
+    return {key: [r[key] for r in rows] for key in rows[0]}
+
+
 
 
 @define(frozen=True)
@@ -358,8 +369,7 @@ class Matrix:
     def markdown(self) -> str:
         e = self.experiment
         verdicts = list(dict.fromkeys(k for r in self.rows for k in r if k.startswith("pass_")))
-        extra = [k for k in ("sqrtT_simple_shear_cm_s", "co_develops_fully", "cf_develops_fully")
-                 if any(k in r for r in self.rows)]
+        extra = [k for k in e.shown if any(k in r for r in self.rows)]
         keys = list(e.columns) + extra + verdicts
         lines = [f"# {e.name}: {len(self.rows)} rows, {len(self.rows) - len(self.failed)} solved", "",
                  "| " + " | ".join(k.removeprefix("pass_") for k in keys) + " |",
@@ -396,10 +406,10 @@ def run_matrix(name: str, controls: list[dict] | None = None, *, out, executor: 
     experiment = EXPERIMENTS[name]
     cell = Cell.load(experiment.scene)
     controls = controls if controls is not None else default_controls(experiment)
-    changes = paired_changes(CASES[name], cell, controls)
+    changes = paired_changes(experiment.case, cell, controls)
     cases_dir = Path(out) / "cases"
     result = sweep(cell.table, changes, paired=True, executor=executor, workers=workers, scheduler=scheduler,
                    checkpoint=cases_dir)
     result.write(cases_dir)
     note(f"{len(result.solved)} of {len(result)} solves of the cell converged")
-    return Matrix(experiment, tuple(ROWS[name](cell, row, case) for row, case in zip(controls, result)))
+    return Matrix(experiment, tuple(experiment.row(cell, row, case) for row, case in zip(controls, result)))
