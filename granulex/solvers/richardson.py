@@ -36,12 +36,19 @@ def every_other(a):
     return a[(slice(None, None, 2),) * np.ndim(a)]
 
 
+def periodic(fine, coarse) -> bool:
+    """Whether ``fine`` and ``coarse`` are the nodes of two nested grids over a closed 1-D
+    track (n nodes for n intervals)."""
+    fine, coarse = np.shape(fine), np.shape(coarse)
+    return len(fine) == len(coarse) == 1 and fine[0] == 2 * coarse[0]
+
+
 def nested(fine, coarse) -> bool:
     """Whether ``coarse`` has the shape of the nodes of a grid twice as coarse as ``fine``'s
-    (or, in 1-D, of a periodic one: n nodes for n intervals)."""
-    fine, coarse = np.shape(fine), np.shape(coarse)
-    if len(fine) == len(coarse) == 1 and fine[0] == 2 * coarse[0]:
+    (or, in 1-D, of a periodic one)."""
+    if periodic(fine, coarse):
         return True
+    fine, coarse = np.shape(fine), np.shape(coarse)
     return len(fine) == len(coarse) > 0 and all(f == 2 * (c - 1) + 1 for f, c in zip(fine, coarse))
 
 
@@ -81,8 +88,7 @@ def extrapolate_array(fine, coarse, order: float = SCHEME_ORDER):
     """f_h + (f_h − f_2h)/(2^p − 1) at every node of the fine grid: at the common nodes, and with
     the correction (an O(h²) smooth function) interpolated between them (:func:`upsample`)."""
     fine, coarse = np.asarray(fine, dtype=float), np.asarray(coarse, dtype=float)
-    periodic = fine.ndim == 1 and fine.shape[0] == 2 * coarse.shape[0]  # n nodes for n intervals
-    return fine + upsample((every_other(fine) - coarse) / (2.0**order - 1.0), periodic)
+    return fine + upsample((every_other(fine) - coarse) / (2.0**order - 1.0), periodic(fine, coarse))
 
 
 def extrapolate(fine: tuple, coarse: tuple) -> dict:
