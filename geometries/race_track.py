@@ -5,19 +5,21 @@ from __future__ import annotations
 import math
 from typing import ClassVar
 
-from attrs import define
+from attrs import define, field
 
 from granulex.core import units
 from granulex.core.errors import SceneError
 from granulex.core.tables import check_keys, require
 from granulex.physics.geometry import Geometry
 
+from .annulus import CouetteAnnulus
+
 KEYS = ("type", "inner_radius", "outer_radius", "straight_length", "side_wall_gap", "sections")
 SECTION_KEYS = {"straight": ("type", "length"), "curve": ("type", "angle")}
 
 
 @define(frozen=True)
-class RaceTrack(Geometry):
+class RaceTrack(CouetteAnnulus):
     """The race-track cell of Louge et al. (Fig. 5.1): a channel of one cross section that runs
     along straight sections and bends. In the bends the boundaries are the cylinders whose
     bump axes sit at radii R_i and R_o, and the flow spans, as in the Couette annulus, the
@@ -32,35 +34,11 @@ class RaceTrack(Geometry):
     models of the development pack (granulex.development) follow the whole track.
     """
 
-    inner_radius: float  # R_i [m]
-    outer_radius: float  # R_o [m]
-    sections: tuple  # (("straight", m) | ("curve", rad), ...)
-    side_wall_gap: float | None = None
+    sections: tuple = field(kw_only=True)  # (("straight", m) | ("curve", rad), ...)
     name: ClassVar[str] = "race_track"
-    wall_names: ClassVar[tuple[str, str]] = ("inner", "outer")
     keys: ClassVar[tuple[str, ...]] = KEYS
-
-    @property
-    def metric(self) -> str:
-        return "cylindrical"
-
-    @property
-    def depth(self):
-        return self.side_wall_gap
-
-    def _flow_radii(self, sigma, boundaries):
-        return (self.inner_radius / sigma + boundaries[0].centre_offset,
-                self.outer_radius / sigma - boundaries[1].centre_offset)
-
-    def flow_width(self, sigma, boundaries):
-        r_in, r_out = self._flow_radii(sigma, boundaries)
-        if r_out <= r_in:
-            raise SceneError("geometry.outer_radius", self.outer_radius,
-                             "a radius larger than inner_radius + (d_i + d_o)/2 + σ")
-        return r_out - r_in
-
-    def flow_inner_radius(self, sigma, boundaries):
-        return self._flow_radii(sigma, boundaries)[0]
+    # the belts move at their given speed everywhere, not as a rigidly turning cylinder
+    wall_speed_factor = Geometry.wall_speed_factor
 
     def track_sections(self) -> tuple:
         """The sections along the track: ("straight", length [m]) or ("curve", angle [rad])."""
@@ -92,7 +70,7 @@ class RaceTrack(Geometry):
                                positive=True)
             L = float(L.magnitude)
             sections = (("straight", L), ("curve", math.pi), ("straight", L), ("curve", math.pi))
-        return cls(float(Ri.magnitude), float(Ro.magnitude), sections, Z)
+        return cls(float(Ri.magnitude), float(Ro.magnitude), Z, sections=sections)
 
     def describe(self):
         return {"type": self.name, "inner_radius_m": self.inner_radius, "outer_radius_m": self.outer_radius,
