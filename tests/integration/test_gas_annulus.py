@@ -1,15 +1,13 @@
 """Gas–grain flow in the axisymmetric Couette annulus (issue 14): the Chapter 4 gas effects in
 the cylindrical coordinates of (3.31)-(3.35), checked with the channel's invariants."""
 
-import warnings
-
 import numpy as np
 import pytest
 
-from granulex.core.errors import ClosureValidityWarning
 from granulex.io.convert import problem_from_scene
-from granulex.solvers.driver import solve_problem
 from tests.conftest import example_dict, scene_from
+
+from .test_gas_flows import summarise
 
 AIR = {"preset": "air", "pressure": "1 atm", "temperature": "293.15 K"}
 
@@ -28,14 +26,6 @@ def annulus(inner_mm=1000, gas=None, pressure_gradient=None, **flow):
         if pressure_gradient:
             d["gas"]["pressure_gradient"] = pressure_gradient
     return d
-
-
-def summarise(d, n=64):
-    pb = problem_from_scene(scene_from(d))
-    model, z, _, _ = solve_problem(pb, n)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", ClosureValidityWarning)
-        return pb, model.summarise(z)
 
 
 def difference(a, b):
