@@ -145,6 +145,9 @@ class Solution:
     def build(cls, scene, refined, wall_time, rtol=None):
         """The solution of a :class:`granulex.solvers.driver.Refined` solve."""
         model, z, history, path = refined.model, refined.z, refined.history, refined.path
+        # the start a model's direct start or homotopies took is provenance, not a continuation step
+        starts = [p["first_guess"] for p in path if "first_guess" in p]
+        path = [p for p in path if "first_guess" not in p]
         error, iterations = refined.error, refined.iterations
         pb = model.problem
         out = model.summarise(z)
@@ -191,7 +194,7 @@ class Solution:
                       "side_walls": [w.describe() for w in pb.side_walls],
                       "e_eff": pb.e_eff, "model": model.name, "grid_intervals": list(model.grid),
                       "method": model.method, "error_estimate": refined.estimate,
-                      "kinks": list(refined.kinks)}
+                      "kinks": list(refined.kinks), **({"first_guess": starts[0]} if starts else {})}
         return cls(
             title=scene.title if scene else "",
             y_over_H=out["x_over_H"], r_over_sigma=out["r_over_sigma"],

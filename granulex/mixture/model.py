@@ -33,8 +33,10 @@ fluctuation velocity w_i = (T/m_i)^½ (T an energy); S = Σ_i P_i (S/N)_i, Q = �
 Q_i = (Q/(N√T))_i P_i w_i. The simplified theory uses the single-species wall of the
 reference constituent (diameter r_AB, mass m_AB/2) (§3.2.2).
 
-The homotopy that switches the composition gradient and the transverse load on together is
-offered to the solve layer as a continuation parameter (:meth:`BinaryMixture1D.continuation_parameters`).
+The solve layer starts Newton from the solution of the single-species equivalent
+(:meth:`BinaryMixture1D.direct_start`); where that fails, it follows the homotopy that switches
+the composition gradient and the transverse load on together from a uniform mixture
+(:meth:`BinaryMixture1D.continuation_parameters`).
 
 Units: those of closures/mixture.py — lengths in r_AB (mean diameter), masses in
 m̄ = m_AB/2, velocities in U, T/(m̄U²), stresses in ρ_ref U² with ρ_ref = m̄/(π r_AB³/6). For
@@ -50,8 +52,9 @@ from typing import Any
 
 import numpy as np
 
+from ..core import registry
 from ..core.errors import ConvergenceError
-from ..models.base import ContinuationParameter
+from ..models.base import ContinuationParameter, DirectStart
 from ..models.fv1d import FV1DModel
 from ..models.fv_ops import nodal_shear_production
 from ..models.planes import wall_ratios
@@ -316,9 +319,32 @@ class BinaryMixture1D(FV1DModel):
     HOMOTOPY_MIN_STEP = 1e-3
     PACKED = 0.95 * NU_C  # a layer this dense means the load is close to jamming it
 
+    EQUIVALENT_TRANSPORT = "jenkins_richman"  # the single-species closure of the direct start's problem
+    EQUIVALENT_MODEL = "fully_developed_1d"
+
+    def direct_start(self) -> DirectStart:
+        """The single-species equivalent of the scene (§3.2.2: one constituent of diameter
+        r_AB and mass m_AB/2, the units of the mixture's unknowns): the reference
+        constituent's walls, the Jenkins–Richman transport with the Carnahan–Starling g₀ of
+        (3.40) for identical spheres, no composition and no transverse load. Its u, T and ν
+        (by the compiled single-species kernel, in about a millisecond) start Newton on the
+        mixture with the composition uniform (:meth:`initial_guess`); the homotopy of
+        :meth:`continuation_parameters` is the fallback."""
+        pb = self.problem
+        transport = registry.resolve("granulex.closures", self.EQUIVALENT_TRANSPORT)()
+        reference = lambda walls: tuple(getattr(w, "reference_wall", w) for w in walls)  # noqa: E731
+        equivalent = pb.with_(walls=reference(pb.walls), side_walls=reference(pb.side_walls),
+                              closures={**pb.closures, "transport": transport}, parts={})
+        return DirectStart(equivalent, self.EQUIVALENT_MODEL,
+                           "the single-species equivalent (reference constituent, Jenkins–Richman transport)")
+
     def initial_guess(self, seed=None):
         """A uniform mixture: u and T from the walls' shear, each species at its mean volume
-        fraction."""
+        fraction; or, with ``seed`` = (model, z) of the single-species equivalent's solution
+        (:meth:`direct_start`), its u, T and ν (below 0.95 ν_c), each species a fixed share
+        ν̄_i/ν̄ of ν."""
+        if seed is not None:
+            return self._guess_from_equivalent(*seed)
         xi, u, _, T0 = self.shear_guess()
         lnT = np.full_like(u, math.log(T0))
         out = [u, lnT]
@@ -328,6 +354,19 @@ class BinaryMixture1D(FV1DModel):
         for i in SPECIES:
             out.append(self.nu_bar_species[i] * unit)
         return self.pack(*out)
+
+    def _guess_from_equivalent(self, single, z):
+        f = single.fields(z)
+        u, w, nu = (np.interp(self.x, single.x, np.real(f[k])) for k in ("u", "w", "nu"))
+        nu = np.minimum(nu, self.PACKED)  # the single species may pack where the mixture does not
+        weight = self.r / (self.problem.R_bar * self.problem.H)
+        out, integrals = [u, 2.0 * np.log(w)], []
+        for i in SPECIES:
+            nu_i = nu * (self.nu_bar_species[i] / self.problem.nu_bar)
+            out.append(np.log(nu_i))
+            integrand = nu_i * weight  # I_i' = ν_i r/(R̄H), I_i(0) = 0 (3.55)
+            integrals.append(np.concatenate([[0.0], np.cumsum(0.5 * self.h * (integrand[1:] + integrand[:-1]))]))
+        return self.pack(*out, *integrals)
 
     def continuation_parameters(self):
         """The homotopy s: 0 → 1 that switches the composition gradient and the transverse load

@@ -4,8 +4,9 @@ A model turns a :class:`~granulex.physics.problem.FlowProblem` on a grid into a 
 R(z) of its unknown vector z. The solve layer (Newton, pseudo-transient and parameter
 continuation, Richardson estimates) uses only the methods below. A model never calls the
 solver: a homotopy it needs is offered as :meth:`DiscreteModel.continuation_parameters`,
-and a model whose first guess comes from another model's solution names it in
-:attr:`DiscreteModel.warm_start`; the solve layer runs both.
+a model whose first guess comes from another model's solution names it in
+:attr:`DiscreteModel.warm_start`, and a model that can often skip its homotopies offers a
+:class:`DirectStart` (:meth:`DiscreteModel.direct_start`); the solve layer runs them all.
 
 Models are registered in the entry-point group ``granulex.models`` and chosen by
 ``solver.model`` (or by a physics pack's ``default_model``).
@@ -38,6 +39,20 @@ class ContinuationParameter:
     tolerance: float = 1e-8
     max_iterations: int = 40
     on_stall: Callable | None = None
+
+
+@define(frozen=True)
+class DirectStart:
+    """A cheaper start than a model's homotopies: a simpler ``problem``, solved by the
+    registered model ``model``, whose solution seeds the model's first guess
+    (``initial_guess(seed)``), from which Newton solves the model's own problem directly. If
+    the seeding solve or that Newton solve fails, the solve layer follows the homotopies from
+    the plain first guess instead; ``what`` names the simpler problem where the solution
+    says which start it took."""
+
+    problem: object
+    model: str
+    what: str
 
 
 class DiscreteModel(abc.ABC):
@@ -140,7 +155,8 @@ class DiscreteModel(abc.ABC):
     # ------------------------------------------------------------------ guesses and outputs
     @abc.abstractmethod
     def initial_guess(self, seed=None):
-        """A first guess; ``seed`` = (model, z) of the :attr:`warm_start` model's solution."""
+        """A first guess; ``seed`` = (model, z) of the :attr:`warm_start` model's solution, or
+        of the :meth:`direct_start` model's."""
 
     def warm_start_grid(self) -> tuple | None:
         """The grid of the :attr:`warm_start` model's seeding solve."""
@@ -149,6 +165,10 @@ class DiscreteModel(abc.ABC):
     def continuation_parameters(self) -> list[ContinuationParameter]:
         """Homotopies the solve layer follows from the first guess before solving."""
         return []
+
+    def direct_start(self) -> DirectStart | None:
+        """A :class:`DirectStart` tried before the homotopies, or None."""
+        return None
 
     @abc.abstractmethod
     def interpolate(self, z_coarse, coarse):

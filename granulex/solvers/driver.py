@@ -5,7 +5,8 @@ restarts from a hotter and a colder guess), pseudo-transient continuation, "auto
 continuation from an easier problem, then any registered rescue strategy that applies —
 or the strategy ``solver.continuation`` names. The first guess of a model is its own, seeded
 by the solution of its :attr:`~granulex.models.base.DiscreteModel.warm_start` model and
-taken along its homotopies (:func:`first_guess`). :func:`solve_refined` doubles the grid
+taken along its homotopies, unless Newton from the guess of its direct start (a simpler
+problem's solution) solves it first (:func:`first_guess`). :func:`solve_refined` doubles the grid
 until the Richardson estimate meets ``rtol``, and extrapolates on request. Nothing here
 knows a particular model or physics pack.
 """
@@ -19,10 +20,12 @@ from ..core import registry
 from ..core.errors import ConvergenceError, OptionError
 from .continuation import Attempt, Continuation, homotopy
 from .diagnose import FALLBACK_HINT, best_hint, diagnose
-from .newton import newton_with_restarts, pseudo_transient
+from .newton import newton, newton_with_restarts, pseudo_transient
 from .richardson import extrapolation_error, richardson
 
 MAX_INTERVALS = 16384  # the finest grid solve_refined tries
+DIRECT_START_TOLERANCE = 1e-8  # Newton's tolerance of a direct start outside a solve (as a homotopy's steps)
+DIRECT_START_ITERATIONS = 40
 SEQUENCE_FROM = 32  # an extrapolated solve starts on a grid of 32-63 intervals (or n/4 when coarser)
 
 
@@ -43,9 +46,15 @@ def rescues(problem) -> list[Continuation]:
     return [cls() for cls in sorted(found, key=lambda cls: cls.rescue_order)]
 
 
-def first_guess(model):
+def first_guess(model, path=None, tol: float = DIRECT_START_TOLERANCE, max_iter: int = DIRECT_START_ITERATIONS):
     """The model's first guess: seeded by its warm-start model's solution (solved here, on the
-    model's warm-start grid), then taken along the model's homotopies."""
+    model's warm-start grid), then taken along the model's homotopies. A model that offers a
+    :class:`~granulex.models.base.DirectStart` is first solved by Newton (to ``tol``) from the
+    guess its simpler problem's solution seeds; the homotopies are the fallback when that
+    fails. Which start was taken is recorded in ``path`` ({"first_guess": ...})."""
+    z = _direct_start(model, [] if path is None else path, tol, max_iter)
+    if z is not None:
+        return z
     seed = None
     if model.warm_start is not None:
         seeding, z, _, _ = solve_problem(model.problem, model.warm_start_grid(),
@@ -54,6 +63,24 @@ def first_guess(model):
     z = model.initial_guess(seed)
     for parameter in model.continuation_parameters():
         z = homotopy(parameter, z)
+    return z
+
+
+def _direct_start(model, path: list, tol: float, max_iter: int):
+    """Newton on ``model`` from the guess its direct start seeds; None (and the reason, in
+    ``path``) if the model has none or the seeding solve or Newton fails."""
+    start = model.direct_start()
+    if start is None:
+        return None
+    try:
+        seeding, z, _, _ = solve_problem(start.problem, model.grid, model_cls=model_class(start.model))
+        z, hist = newton(model, model.initial_guess((seeding, z)), tol, max_iter)
+    except ConvergenceError as err:
+        homotopies = ", ".join(p.name for p in model.continuation_parameters()) or "none"
+        path.append({"first_guess": f"the model's homotopies ({homotopies}) from its plain guess: Newton from "
+                                    f"the solution of {start.what} failed ({err})"})
+        return None
+    path.append({"first_guess": f"Newton from the solution of {start.what} ({len(hist) - 1} iterations)"})
     return z
 
 
@@ -85,7 +112,7 @@ def solve_problem(problem, n, tol: float = 1e-10, max_iter: int = 60, guess=None
         z, hist = chosen.solve(attempt)
         check_physical(model, z, hist)
         return model, z, hist, path
-    z0 = first_guess(model) if guess is None else model.interpolate(*guess)
+    z0 = first_guess(model, path, tol, max_iter) if guess is None else model.interpolate(*guess)
     try:
         z, hist = newton_with_restarts(model, z0, tol, max_iter, guess is None, path)
     except ConvergenceError as direct:
