@@ -56,7 +56,7 @@ from ..core import registry
 from ..core.errors import ConvergenceError
 from ..models.base import ContinuationParameter, DirectStart
 from ..models.fv1d import FV1DModel
-from ..models.fv_ops import nodal_shear_production
+from ..models.fv_ops import cubic_interpolation, nodal_shear_production
 from ..models.planes import wall_ratios
 from ..physics.boundaries import ImposedPlane
 from ..physics.state import FlowState1D
@@ -321,6 +321,7 @@ class BinaryMixture1D(FV1DModel):
 
     EQUIVALENT_TRANSPORT = "jenkins_richman"  # the single-species closure of the direct start's problem
     EQUIVALENT_MODEL = "fully_developed_1d"
+    COMPOSITION_ITERATIONS = 30  # Newton in the constant of the seed's composition (converges in a few)
 
     def direct_start(self) -> DirectStart:
         """The single-species equivalent of the scene (§3.2.2: one constituent of diameter
@@ -341,8 +342,9 @@ class BinaryMixture1D(FV1DModel):
     def initial_guess(self, seed=None):
         """A uniform mixture: u and T from the walls' shear, each species at its mean volume
         fraction; or, with ``seed`` = (model, z) of the single-species equivalent's solution
-        (:meth:`direct_start`), its u, T and ν (below 0.95 ν_c), each species a fixed share
-        ν̄_i/ν̄ of ν."""
+        (:meth:`direct_start`), its u, T and ν (below 0.95 ν_c), the composition from the
+        segregation equation on that state, integrated across the flow with the species'
+        means ν̄_i."""
         if seed is not None:
             return self._guess_from_equivalent(*seed)
         xi, u, _, T0 = self.shear_guess()
@@ -359,14 +361,41 @@ class BinaryMixture1D(FV1DModel):
         f = single.fields(z)
         u, w, nu = (np.interp(self.x, single.x, np.real(f[k])) for k in ("u", "w", "nu"))
         nu = np.minimum(nu, self.PACKED)  # the single species may pack where the mixture does not
-        weight = self.r / (self.problem.R_bar * self.problem.H)
-        out, integrals = [u, 2.0 * np.log(w)], []
-        for i in SPECIES:
-            nu_i = nu * (self.nu_bar_species[i] / self.problem.nu_bar)
-            out.append(np.log(nu_i))
-            integrand = nu_i * weight  # I_i' = ν_i r/(R̄H), I_i(0) = 0 (3.55)
-            integrals.append(np.concatenate([[0.0], np.cumsum(0.5 * self.h * (integrand[1:] + integrand[:-1]))]))
-        return self.pack(*out, *integrals)
+        lnT, weight = 2.0 * np.log(w), self.r / (self.problem.R_bar * self.problem.H)
+
+        def unknowns(log_ratio):  # ν_A/ν_B = exp(log_ratio) at the seed's ν, and I_i(x) (3.55)
+            nu_A = nu / (1.0 + np.exp(-log_ratio))
+            species = (nu_A, nu - nu_A)
+            integrals = [np.concatenate([[0.0], np.cumsum(0.5 * self.h * (g[1:] + g[:-1]))])
+                         for g in (nu_A * weight, (nu - nu_A) * weight)]
+            return self.pack(u, lnT, *np.log(species), *integrals), integrals[0][-1]
+
+        # the composition of the seed's u, T and ν by (3.51)-(3.52) (or 3.60), integrated across
+        # the flow from a uniform one; its constant gives species A its mean ν̄_A (Newton in it)
+        uniform = math.log(self.nu_bar_species["A"] / self.nu_bar_species["B"])
+        s = self.state(unknowns(np.full_like(u, uniform))[0])
+        self._effect_force(s)
+        shape = np.concatenate([[0.0], np.cumsum(self.h * np.real(self._composition_gradient(s)))])
+        c = uniform - shape.mean()
+        for _ in range(self.COMPOSITION_ITERATIONS):
+            z_guess, mean_A = unknowns(shape + c)
+            nu_A = nu / (1.0 + np.exp(-(shape + c)))
+            d_mean = np.sum(self.volume * weight * nu_A * (1.0 - nu_A / nu))  # ∂(mean ν_A)/∂c, trapezoid
+            step = (mean_A - self.nu_bar_species["A"]) / d_mean
+            c -= step
+            if abs(step) < 1e-12:
+                break
+        return unknowns(shape + c)[0]
+
+    def interpolate(self, z_coarse, coarse):
+        """Prolong a solution from another grid by cubic interpolation of the unknowns (fewer
+        Newton iterations on the finer grids of a Richardson estimate than linear
+        interpolation); linear where the cubic would leave 0 < ν < ν_c."""
+        fields = [cubic_interpolation(self.x, coarse.x, f) for f in coarse.unpack(z_coarse)]
+        nu = np.exp(fields[FIELDS.index("ln_nu_A")]) + np.exp(fields[FIELDS.index("ln_nu_B")])
+        if not np.all(np.isfinite(nu) & (nu < NU_C)):
+            return super().interpolate(z_coarse, coarse)
+        return self.pack(*fields)
 
     def continuation_parameters(self):
         """The homotopy s: 0 → 1 that switches the composition gradient and the transverse load
