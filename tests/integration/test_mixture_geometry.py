@@ -186,7 +186,9 @@ def test_centripetal_load_drives_the_heavier_species_outward(theory):
     d["effects"] = {"exclude": ["curvature"]}
     flat = granulex.solve(scene_from(d))
     assert "curvature" not in flat.active_effects and "curvature" in sol.active_effects
-    assert np.ptp(flat.pressure) < 1e-10 * flat.pressure[0]
+    # uniform to Newton's tolerance: each interval's row Δ ln P = 0 holds to its residual (≤ 1e-10)
+    assert np.ptp(np.log(flat.pressure)) <= flat.n * flat.residual
+    assert np.ptp(np.log(sol.pressure)) > 1e-3  # with the load, dP/dr = ρu²/r
     drop = lambda s: log_ratio(s, th)[-1] - log_ratio(s, th)[0]  # noqa: E731
     assert drop(sol) < drop(flat)
 
