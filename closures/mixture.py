@@ -108,16 +108,22 @@ class ExactMixtureTheory(MixtureTheory):
         nu_A, nu_B = np.asarray(nu_A), np.asarray(nu_B)
         r, rr = self.r, self._rr
         n = {"A": nu_A / self.v["A"], "B": nu_B / self.v["B"]}
-        xi1 = K43 * (n["A"] * r["A"] + n["B"] * r["B"])
-        xi2 = K43 * (n["A"] * r["A"] ** 2 + n["B"] * r["B"] ** 2)
+        xi1 = n["A"] * (K43 * r["A"]) + n["B"] * (K43 * r["B"])
+        xi2 = n["A"] * (K43 * r["A"] ** 2) + n["B"] * (K43 * r["B"] ** 2)
         nu = nu_A + nu_B
+        inv = 1.0 / (1.0 - nu)
+        a = xi2 * inv
         g, K = {}, {}
-        for i in "AB":
-            for j in "AB":
-                h = r[i] * r[j] / (r[i] + r[j])
-                g[i, j] = 1.0 / (1.0 - nu) + 3.0 * h * xi2 / (1.0 - nu) ** 2 + 2.0 * h**2 * xi2**2 / (1.0 - nu) ** 3
-                K[i, j] = 2.0 / 3.0 * np.pi * n[i] * n[j] * g[i, j] * rr[i, j] ** 3
-        return dict(n=n, ntot=n["A"] + n["B"], xi1=xi1, xi2=xi2, nu=nu, nu_A=nu_A, nu_B=nu_B, g=g, K=K)
+        for i, j in (("A", "A"), ("A", "B"), ("B", "B")):  # g_ij = g_ji, K_ij = K_ji
+            ha = (r[i] * r[j] / (r[i] + r[j])) * a
+            # 1/(1 − ν) + 3h ξ₂/(1 − ν)² + 2h² ξ₂²/(1 − ν)³ with h = r_i r_j/(r_i + r_j)
+            g[i, j] = g[j, i] = inv * (1.0 + ha * (3.0 + 2.0 * ha))
+            K[i, j] = K[j, i] = (2.0 / 3.0 * np.pi * rr[i, j] ** 3) * (n[i] * n[j]) * g[i, j]
+        # shared by (3.42), (3.44) and (3.48): 1/(g_AB n_A n_B), and (n_k/n_i)(g_kk/g_ik) of β_i and α_i
+        inv_gnn = 1.0 / (g["A", "B"] * (n["A"] * n["B"]))
+        ratio = {"A": (n["B"] * n["B"]) * g["B", "B"] * inv_gnn, "B": (n["A"] * n["A"]) * g["A", "A"] * inv_gnn}
+        return dict(n=n, ntot=n["A"] + n["B"], xi1=xi1, xi2=xi2, nu=nu, nu_A=nu_A, nu_B=nu_B, g=g, K=K, inv=inv,
+                    inv_gnn=inv_gnn, ratio=ratio)
 
     def number_densities(self, nu_A, nu_B):
         """(n_A, n_B) r_AB³."""
@@ -152,46 +158,41 @@ class ExactMixtureTheory(MixtureTheory):
         β_i = 10M_ki + 6M_ik + 3√2 (n_k/n_i)(g_kk/g_ik)(r_kk²/r_ik²) M_ik^{−½}.  In ρ_ref r_AB U.
         """
         s = self._state(nu_A, nu_B)
-        n, g, K = s["n"], s["g"], s["K"]
+        n, K, inv_gnn = s["n"], s["K"], s["inv_gnn"]
         M, rr, m, mm = self._M, self._rr, self.m, self._mm
-        Kp = {i: 1.0 + 0.4 * K[i, i] / n[i] + 0.8 * M[_OTHER[i], i] * K[i, _OTHER[i]] / n[i] for i in "AB"}
-        beta = {}
+        nKp, beta = {}, {}
         for i in "AB":
             k = _OTHER[i]
+            nKp[i] = n[i] + (0.4 * K[i, i] + (0.8 * M[k, i]) * K[i, k])  # n_i K'_i
             beta[i] = (10.0 * M[k, i] + 6.0 * M[i, k]
-                       + 3.0 * SQRT2 * n[k] / n[i] * g[k, k] / g[i, k] * rr[k, k] ** 2 / rr[i, k] ** 2 / np.sqrt(M[i, k]))
+                       + (3.0 * SQRT2 * rr[k, k] ** 2 / rr[i, k] ** 2 / np.sqrt(M[i, k])) * s["ratio"][i])
+        den = beta["A"] * beta["B"] - 16.0 * M["A", "B"] * M["B", "A"]  # β_iβ_k − 16 M_ik M_ki, symmetric
         eta = 0.0
         for i in "AB":
             k = _OTHER[i]
-            b0 = (15.0 * SQRT2 * np.sqrt(m[i]) / (8.0 * SQRT_PI * g[i, k] * n[i] * n[k] * rr[i, k] ** 2 * np.sqrt(M[k, i]))
-                  * (beta[i] * n[i] * Kp[i] + 4.0 * n[k] * Kp[k] * M[k, i])
-                  / (beta[i] * beta[k] - 16.0 * M[i, k] * M[k, i]))
-            eta = eta + 0.5 * b0 * n[i] * Kp[i]
-        for i in "AB":
-            for j in "AB":
-                eta = eta + 0.4 * np.sqrt(2.0 * m[i] * m[j] / (np.pi * mm[i, j])) * K[i, j] * rr[i, j]
+            b0 = ((15.0 * SQRT2 * np.sqrt(m[i]) / (8.0 * SQRT_PI * rr[i, k] ** 2 * np.sqrt(M[k, i]))) * inv_gnn
+                  * (beta[i] * nKp[i] + (4.0 * M[k, i]) * nKp[k]) / den)
+            eta = eta + 0.5 * b0 * nKp[i]
+        for i, j, pairs in (("A", "A", 1.0), ("A", "B", 2.0), ("B", "B", 1.0)):  # K_AB = K_BA
+            eta = eta + (pairs * 0.4 * np.sqrt(2.0 * m[i] * m[j] / (np.pi * mm[i, j])) * rr[i, j]) * K[i, j]
         return np.pi / 6.0 * eta * np.sqrt(T)
 
     def _a1(self, s):
-        n, g = s["n"], s["g"]
+        n, g, inv_gnn = s["n"], s["g"], s["inv_gnn"]
         M, rr = self._M, self._rr
-        Kc = {}
+        Kc, alpha = {}, {}
         for i in "AB":
             k = _OTHER[i]
-            Kc[i] = (1.0 + 0.4 * np.pi * n[i] * g[i, i] * rr[i, i] ** 3
-                     + 1.6 * np.pi * M[i, k] * M[k, i] * n[k] * g[i, k] * rr[i, k] ** 3)
-        alpha = {}
-        for i in "AB":
-            k = _OTHER[i]
+            Kc[i] = (1.0 + (0.4 * np.pi * rr[i, i] ** 3) * (n[i] * g[i, i])
+                     + (1.6 * np.pi * M[i, k] * M[k, i] * rr[i, k] ** 3) * (n[k] * g[i, k]))
             alpha[i] = (15.0 * M[k, i] ** 2 + 8.0 * M[i, k] * M[k, i] + 6.0 * M[i, k] ** 2
-                        + 2.0 * SQRT2 * n[k] / n[i] * g[k, k] / g[i, k] * rr[k, k] ** 2 / rr[i, k] ** 2
-                        / np.sqrt(M[i, k]))
+                        + (2.0 * SQRT2 * rr[k, k] ** 2 / rr[i, k] ** 2 / np.sqrt(M[i, k])) * s["ratio"][i])
+        den = 169.0 * M["A", "B"] ** 2 * M["B", "A"] ** 2 - alpha["A"] * alpha["B"]  # symmetric in i, k
         a1 = {}
         for i in "AB":
             k = _OTHER[i]
-            a1[i] = (15.0 / (8.0 * SQRT_PI * n[i] * n[k] * g[i, k] * rr[i, k] ** 2 * np.sqrt(M[k, i]))
-                     * (alpha[i] * n[i] * Kc[i] + 13.0 * M[i, k] * M[k, i] * n[k] * Kc[k])
-                     / (169.0 * M[i, k] ** 2 * M[k, i] ** 2 - alpha[i] * alpha[k]))
+            a1[i] = ((15.0 / (8.0 * SQRT_PI * rr[i, k] ** 2 * np.sqrt(M[k, i]))) * inv_gnn
+                     * (alpha[i] * (n[i] * Kc[i]) + (13.0 * M[i, k] * M[k, i]) * (n[k] * Kc[k])) / den)
         return Kc, alpha, a1
 
     def conductivity(self, nu_A, nu_B, T=1.0):
@@ -208,10 +209,9 @@ class ExactMixtureTheory(MixtureTheory):
         Kc, _, a1 = self._a1(s)
         kappa = 0.0
         for i in "AB":
-            kappa = kappa - 1.25 * n[i] * Kc[i] * np.sqrt(2.0 / m[i]) * a1[i]
-        for i in "AB":
-            for j in "AB":
-                kappa = kappa + 2.0 * K[i, j] * rr[i, j] * np.sqrt(2.0 * m[i] * m[j] / (np.pi * mm[i, j] ** 3))
+            kappa = kappa - (1.25 * np.sqrt(2.0 / m[i])) * (n[i] * Kc[i]) * a1[i]
+        for i, j, pairs in (("A", "A", 1.0), ("A", "B", 2.0), ("B", "B", 1.0)):  # K_AB = K_BA
+            kappa = kappa + (pairs * 2.0 * rr[i, j] * np.sqrt(2.0 * m[i] * m[j] / (np.pi * mm[i, j] ** 3))) * K[i, j]
         return np.pi / 6.0 * kappa * np.sqrt(T)
 
     def dissipation_pairs(self, nu_A, nu_B, T=1.0):
@@ -219,14 +219,13 @@ class ExactMixtureTheory(MixtureTheory):
         s = self._state(nu_A, nu_B)
         n, g = s["n"], s["g"]
         M, rr, m, mm = self._M, self._rr, self.m, self._mm
-        out = {}
+        out, T32 = {}, T**1.5
         for p in PAIRS:
             i, j = p
-            term = 0.0
-            for a, b in ((i, j), (j, i)) if i != j else ((i, j),):
-                term = term + (4.0 * g[a, b] * rr[a, b] ** 2 * n[a] * n[b] * M[b, a]
-                               * np.sqrt(2.0 * np.pi * mm[a, b] / (m[a] * m[b])))
-            out[p] = np.pi / 6.0 * term * (1.0 - self.e_eff[p]) * T**1.5
+            # Σ over the ordered pairs (i, j) and (j, i) of 4 g r² n n M_ba (2π m_ab/(m_a m_b))^½: g, r, n n symmetric
+            weight = sum(4.0 * rr[a, b] ** 2 * M[b, a] * np.sqrt(2.0 * np.pi * mm[a, b] / (m[a] * m[b]))
+                         for a, b in (((i, j), (j, i)) if i != j else ((i, j),)))
+            out[p] = (np.pi / 6.0 * weight * (1.0 - self.e_eff[p])) * (g[i, j] * (n[i] * n[j])) * T32
         return out
 
     def dissipation(self, nu_A, nu_B, T=1.0):
@@ -287,36 +286,44 @@ class ExactMixtureTheory(MixtureTheory):
         r, g, nu, xi2 = self.r, s["g"], s["nu"], s["xi2"]
         nuA, nuB = s["nu_A"], s["nu_B"]
         RAB, RBA = r["A"], r["B"]           # R_ij = r_i/(r_i + r_j), r_A + r_B = 1
+        w = s["inv"]  # 1/(1 − ν)
+        w2 = w * w
+        x3, x4 = xi2 * (w2 * w), (xi2 * xi2) * (w2 * w2)  # ξ₂/(1 − ν)³, ξ₂²/(1 − ν)⁴
+        squares, cross = {"A": nuA * nuA, "B": nuB * nuB}, nuA * nuB
 
-        def d(ni, nk, ri, Rik, Rki, gii, gik):
-            return (1.0 + 8.0 * ni * gii + nk * gik / Rki**3
-                    + (10.0 * ni**2 + 4.0 * Rik**2 / Rki**2 * (Rik / Rki + 1.5) * nk**2
-                       + (1.0 + 3.0 * Rki) / Rki**3 * ni * nk) / (1.0 - nu) ** 2
-                    + (16.0 * ni**2 + 4.0 * Rik / Rki * (3.0 * Rik / Rki + 1.0) * nk**2
-                       + (6.0 + 4.0 * Rki) / Rki**2 * ni * nk) * ri * xi2 / (1.0 - nu) ** 3
-                    + (ni**2 + Rik / Rki * nk**2 + ni * nk / Rki) * 6.0 * ri**2 * xi2**2 / (1.0 - nu) ** 4)
+        def d(i, k, Rik, Rki):
+            ni, nk, ri = s["nu_" + i], s["nu_" + k], r[i]
+            ni2, nk2 = squares[i], squares[k]
+            return (1.0 + 8.0 * ni * g[i, i] + nk * g[i, k] / Rki**3
+                    + (10.0 * ni2 + 4.0 * Rik**2 / Rki**2 * (Rik / Rki + 1.5) * nk2
+                       + (1.0 + 3.0 * Rki) / Rki**3 * cross) * w2
+                    + (16.0 * ni2 + 4.0 * Rik / Rki * (3.0 * Rik / Rki + 1.0) * nk2
+                       + (6.0 + 4.0 * Rki) / Rki**2 * cross) * (ri * x3)
+                    + (ni2 + Rik / Rki * nk2 + cross / Rki) * (6.0 * ri**2 * x4))
 
-        return (d(nuA, nuB, r["A"], RAB, RBA, g["A", "A"], g["A", "B"]),
-                d(nuB, nuA, r["B"], RBA, RAB, g["B", "B"], g["A", "B"]))
+        return d("A", "B", RAB, RBA), d("B", "A", RBA, RAB)
 
     def _dmu(self, s, dPA, dPB):
         r, nu, xi1, xi2 = self.r, s["nu"], s["xi1"], s["xi2"]
         rA, vA, vB = r["A"], self.v["A"], self.v["B"]
         q = r["A"] / r["B"]
         L = np.log(1.0 - nu)
+        w, y = s["inv"], 1.0 / nu  # 1/(1 − ν), 1/ν
+        w2, y2 = w * w, y * y
+        Ly2, y2w = L * y2, y2 * w
+        Ly3 = Ly2 * y
         # the ξ₂³ bracket; the thesis prints + 1/(ν²(1 − ν)²): the sign is corrected (docs/mixtures.md)
-        c3 = (6.0 - 2.0 * nu) / (nu**3 * (1.0 - nu)) + 6.0 * L / nu**4 - 1.0 / (nu**2 * (1.0 - nu) ** 2)
-        c2_AA = (1.0 + nu) / (nu * (1.0 - nu) ** 3) - (4.0 - nu) / (nu**2 * (1.0 - nu)) - 4.0 * L / nu**3
-        c2_AB = ((1.0 + nu) / (nu * (1.0 - nu) ** 3) - (2.0 + q * (2.0 - nu)) / (nu**2 * (1.0 - nu))
-                 - (1.0 + q) * 2.0 * L / nu**3)
-        common = 3.0 * rA**2 * xi1 / (1.0 - nu) ** 2 + c3 * rA**3 * xi2**3
-        muAA = (vA * dPA + 1.0 / s["n"]["A"] + vA * (
-            7.0 / (1.0 - nu) + (3.0 / (1.0 - nu) ** 2 + 2.0 / (nu * (1.0 - nu)) + 2.0 * L / nu**2) * 3.0 * rA * xi2
-            + c2_AA * 3.0 * rA**2 * xi2**2 + common))
-        muAB = (vA * dPB + vB * (
-            (1.0 + 3.0 * q + 3.0 * q**2) / (1.0 - nu)
-            + ((1.0 + 2.0 * q) / (1.0 - nu) ** 2 + q * (2.0 / (nu * (1.0 - nu)) + 2.0 * L / nu**2)) * 3.0 * rA * xi2
-            + c2_AB * 3.0 * rA**2 * xi2**2 + common))
+        c3 = (6.0 - 2.0 * nu) * (y2w * y) + 6.0 * (Ly3 * y) - y2w * w
+        dense = (1.0 + nu) * (y * (w2 * w))  # (1 + ν)/(ν(1 − ν)³)
+        c2_AA = dense - (4.0 - nu) * y2w - 4.0 * Ly3
+        c2_AB = dense - (2.0 + q * (2.0 - nu)) * y2w - (2.0 * (1.0 + q)) * Ly3
+        t = rA * xi2
+        t3, t2 = 3.0 * t, 3.0 * (t * t)  # 3 r_A ξ₂, 3 r_A² ξ₂²
+        common = (3.0 * rA**2) * xi1 * w2 + c3 * (t * t * t)
+        logs = 2.0 * (y * w) + 2.0 * Ly2  # 2/(ν(1 − ν)) + 2 ln(1 − ν)/ν²
+        muAA = vA * dPA + 1.0 / s["n"]["A"] + vA * (7.0 * w + (3.0 * w2 + logs) * t3 + c2_AA * t2 + common)
+        muAB = vA * dPB + vB * ((1.0 + 3.0 * q + 3.0 * q**2) * w + ((1.0 + 2.0 * q) * w2 + q * logs) * t3
+                                + c2_AB * t2 + common)
         return muAA, muAB
 
     def pressure_derivatives(self, nu_A, nu_B):
