@@ -68,13 +68,15 @@ def first_guess(model, path=None, tol: float = DIRECT_START_TOLERANCE, max_iter:
 
 def _direct_start(model, path: list, tol: float, max_iter: int):
     """Newton on ``model`` from the guess its direct start seeds; None (and the reason, in
-    ``path``) if the model has none or the seeding solve or Newton fails."""
+    ``path``) if the model has none, or the seeding solve or Newton fails, or Newton ends in
+    an unphysical state."""
     start = model.direct_start()
     if start is None:
         return None
     try:
         seeding, z, _, _ = solve_problem(start.problem, model.grid, model_cls=model_class(start.model))
         z, hist = newton(model, model.initial_guess((seeding, z)), tol, max_iter)
+        check_physical(model, z, hist)  # a state the solve would reject is no start either
     except ConvergenceError as err:
         homotopies = ", ".join(p.name for p in model.continuation_parameters()) or "none"
         path.append({"first_guess": f"the model's homotopies ({homotopies}) from its plain guess: Newton from "
