@@ -33,8 +33,10 @@ fluctuation velocity w_i = (T/m_i)^½ (T an energy); S = Σ_i P_i (S/N)_i, Q = �
 Q_i = (Q/(N√T))_i P_i w_i. The simplified theory uses the single-species wall of the
 reference constituent (diameter r_AB, mass m_AB/2) (§3.2.2).
 
-The homotopy that switches the composition gradient and the transverse load on together is
-offered to the solve layer as a continuation parameter (:meth:`BinaryMixture1D.continuation_parameters`).
+The solve layer starts Newton from the solution of the single-species equivalent
+(:meth:`BinaryMixture1D.direct_start`); where that fails, it follows the homotopy that switches
+the composition gradient and the transverse load on together from a uniform mixture
+(:meth:`BinaryMixture1D.continuation_parameters`).
 
 Units: those of closures/mixture.py — lengths in r_AB (mean diameter), masses in
 m̄ = m_AB/2, velocities in U, T/(m̄U²), stresses in ρ_ref U² with ρ_ref = m̄/(π r_AB³/6). For
@@ -50,10 +52,11 @@ from typing import Any
 
 import numpy as np
 
+from ..core import registry
 from ..core.errors import ConvergenceError
-from ..models.base import ContinuationParameter
+from ..models.base import ContinuationParameter, DirectStart
 from ..models.fv1d import FV1DModel
-from ..models.fv_ops import nodal_shear_production
+from ..models.fv_ops import cubic_interpolation, nodal_shear_production
 from ..models.planes import wall_ratios
 from ..physics.boundaries import ImposedPlane
 from ..physics.state import FlowState1D
@@ -316,9 +319,34 @@ class BinaryMixture1D(FV1DModel):
     HOMOTOPY_MIN_STEP = 1e-3
     PACKED = 0.95 * NU_C  # a layer this dense means the load is close to jamming it
 
+    EQUIVALENT_TRANSPORT = "jenkins_richman"  # the single-species closure of the direct start's problem
+    EQUIVALENT_MODEL = "fully_developed_1d"
+    COMPOSITION_ITERATIONS = 30  # Newton in the constant of the seed's composition (converges in a few)
+
+    def direct_start(self) -> DirectStart:
+        """The single-species equivalent of the scene (§3.2.2: one constituent of diameter
+        r_AB and mass m_AB/2, the units of the mixture's unknowns): the reference
+        constituent's walls, the Jenkins–Richman transport with the Carnahan–Starling g₀ of
+        (3.40) for identical spheres, no composition and no transverse load. Its u, T and ν
+        (by the compiled single-species kernel, in about a millisecond) start Newton on the
+        mixture with the composition uniform (:meth:`initial_guess`); the homotopy of
+        :meth:`continuation_parameters` is the fallback."""
+        pb = self.problem
+        transport = registry.resolve("granulex.closures", self.EQUIVALENT_TRANSPORT)()
+        reference = lambda walls: tuple(getattr(w, "reference_wall", w) for w in walls)  # noqa: E731
+        equivalent = pb.with_(walls=reference(pb.walls), side_walls=reference(pb.side_walls),
+                              closures={**pb.closures, "transport": transport}, parts={})
+        return DirectStart(equivalent, self.EQUIVALENT_MODEL,
+                           "the single-species equivalent (reference constituent, Jenkins–Richman transport)")
+
     def initial_guess(self, seed=None):
         """A uniform mixture: u and T from the walls' shear, each species at its mean volume
-        fraction."""
+        fraction; or, with ``seed`` = (model, z) of the single-species equivalent's solution
+        (:meth:`direct_start`), its u, T and ν (below 0.95 ν_c), the composition from the
+        segregation equation on that state, integrated across the flow with the species'
+        means ν̄_i."""
+        if seed is not None:
+            return self._guess_from_equivalent(*seed)
         xi, u, _, T0 = self.shear_guess()
         lnT = np.full_like(u, math.log(T0))
         out = [u, lnT]
@@ -328,6 +356,46 @@ class BinaryMixture1D(FV1DModel):
         for i in SPECIES:
             out.append(self.nu_bar_species[i] * unit)
         return self.pack(*out)
+
+    def _guess_from_equivalent(self, single, z):
+        f = single.fields(z)
+        u, w, nu = (np.interp(self.x, single.x, np.real(f[k])) for k in ("u", "w", "nu"))
+        nu = np.minimum(nu, self.PACKED)  # the single species may pack where the mixture does not
+        lnT, weight = 2.0 * np.log(w), self.r / (self.problem.R_bar * self.problem.H)
+
+        def unknowns(log_ratio):  # ν_A/ν_B = exp(log_ratio) at the seed's ν, and I_i(x) (3.55)
+            nu_A = nu / (1.0 + np.exp(-log_ratio))
+            species = (nu_A, nu - nu_A)
+            integrals = [np.concatenate([[0.0], np.cumsum(0.5 * self.h * (g[1:] + g[:-1]))])
+                         for g in (nu_A * weight, (nu - nu_A) * weight)]
+            return self.pack(u, lnT, *np.log(species), *integrals), integrals[0][-1]
+
+        # the composition of the seed's u, T and ν by (3.51)-(3.52) (or 3.60), integrated across
+        # the flow from a uniform one; its constant gives species A its mean ν̄_A (Newton in it)
+        uniform = math.log(self.nu_bar_species["A"] / self.nu_bar_species["B"])
+        s = self.state(unknowns(np.full_like(u, uniform))[0])
+        self._effect_force(s)
+        shape = np.concatenate([[0.0], np.cumsum(self.h * np.real(self._composition_gradient(s)))])
+        c = uniform - shape.mean()
+        for _ in range(self.COMPOSITION_ITERATIONS):
+            z_guess, mean_A = unknowns(shape + c)
+            nu_A = nu / (1.0 + np.exp(-(shape + c)))
+            d_mean = np.sum(self.volume * weight * nu_A * (1.0 - nu_A / nu))  # ∂(mean ν_A)/∂c, trapezoid
+            step = (mean_A - self.nu_bar_species["A"]) / d_mean
+            c -= step
+            if abs(step) < 1e-12:
+                break
+        return unknowns(shape + c)[0]
+
+    def interpolate(self, z_coarse, coarse):
+        """Prolong a solution from another grid by cubic interpolation of the unknowns (fewer
+        Newton iterations on the finer grids of a Richardson estimate than linear
+        interpolation); linear where the cubic would leave 0 < ν < ν_c."""
+        fields = [cubic_interpolation(self.x, coarse.x, f) for f in coarse.unpack(z_coarse)]
+        nu = np.exp(fields[FIELDS.index("ln_nu_A")]) + np.exp(fields[FIELDS.index("ln_nu_B")])
+        if not np.all(np.isfinite(nu) & (nu < NU_C)):
+            return super().interpolate(z_coarse, coarse)
+        return self.pack(*fields)
 
     def continuation_parameters(self):
         """The homotopy s: 0 → 1 that switches the composition gradient and the transverse load
