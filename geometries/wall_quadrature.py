@@ -42,11 +42,18 @@ cap or arc reachable, and 1 − e_w small.
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import erf
 
 _PDF0 = 1.0 / np.sqrt(2.0 * np.pi)
 CYLINDER_NODES = 24
 SPHERE_NODES = (16, 16)  # (polar k, azimuth φ)
+
+
+def erf(x):
+    # scipy.special costs ~0.2 s to import (its array-API machinery): imported when a quadrature
+    # wall is first evaluated, not whenever the wall kinds are registered
+    from scipy.special import erf as scipy_erf
+
+    return scipy_erf(x)
 
 
 def _odd_psi(m):  # ψ(m) − ψ(−m)

@@ -145,6 +145,16 @@ def test_importing_granulex_imports_nothing_else_of_it():
     assert out.strip() == "[]"
 
 
+def test_a_closed_form_wall_scene_loads_and_solves_without_scipy_special():
+    # scipy.special (~0.2 s to import) is for the quadrature wall fluxes only: a scene whose walls
+    # use the closed forms must not pay for it when it is loaded and solved
+    code = ("import sys, granulex\n"
+            "granulex.solve(granulex.load_scene('symmetric_couette'))\n"
+            "print('scipy.special' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True).stdout
+    assert out.strip() == "False"
+
+
 def test_solving_every_bundled_scene_imports_no_sympy():
     code = (
         "import sys, warnings\n"

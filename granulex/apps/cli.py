@@ -52,7 +52,7 @@ def _run(args) -> int:
     with warnings.catch_warnings(record=True) as caught:  # shown once, below, with the solution's own
         warnings.simplefilter("always")
         sol = solve(scene, n=_points(args), rtol=rtol, extrapolate=True if args.extrapolate else None)
-    sol.write(out)
+    sol.write(out, plot=not args.no_plot)
     walls = ", ".join(f"{w['name']} slip {w['slip_over_U']:+.4f} ({w['slip_m_per_s']:+.4g} m/s)" for w in sol.walls)
     print(f"{scene.title or args.scene}")
     print(f"  solved on {sol.n} intervals in {sol.wall_time_s:.3f} s: residual {sol.residual:.2e}, "
@@ -61,7 +61,9 @@ def _run(args) -> int:
     shown = list(dict.fromkeys(sol.warnings + [str(w.message) for w in caught]))
     for warning in shown:
         print(f"  warning: {warning}")
-    print(f"  wrote {out / 'profiles.csv'}, {out / 'summary.json'}, {out / 'profiles.png'}")
+    written = ["profiles.csv"] + (["cross_section.csv"] if sol.fields_2d else []) + ["summary.json"] + \
+        ([] if args.no_plot else ["profiles.png"])
+    print(f"  wrote {', '.join(str(out / name) for name in written)}")
     if not sol.tolerance_met:
         print(f"granulex: rtol = {rtol:g} not met (estimated error {sol.error:.3g} on the finest grid, "
               f"{sol.n} intervals)", file=sys.stderr)
@@ -281,6 +283,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--rtol", type=float, help="target estimated discretisation error (grid refined to meet it; "
                                                 "exit 4 if the finest grid does not)")
     run.add_argument("--points", type=int, help="grid intervals, even, >= 8 (overrides solver.points)")
+    run.add_argument("--no-plot", action="store_true",
+                     help="skip profiles.png (matplotlib's import and drawing are most of a small run's time)")
     run.set_defaults(func=_run)
     sw = sub.add_parser("sweep", help="solve a scene for every combination of swept inputs (failed cases are rows)",
                         epilog=EPILOG, **common)

@@ -3,9 +3,9 @@
 Each step runs in a fresh interpreter (the costs are those of a first use), several times;
 the median wall time is reported, with its ratio to an empty interpreter and to importing
 numpy, measured in the same run. Steps: the interpreter alone; the libraries granulex
-could load (numpy, scipy's banded solver, pint with its registry, sympy); ``import
-granulex``; loading a bundled scene (pint's registry is built here); the first solve; and
-``granulex run`` end to end. Whether the first solve imported sympy is reported too. The
+could load (numpy, scipy's banded solver, pint with its registry, sympy, matplotlib's
+figure and Agg canvas); ``import granulex``; loading a bundled scene (pint's registry is
+built here); the first solve; and ``granulex run`` end to end, with and without its picture. Whether the first solve imported sympy is reported too. The
 CPU time (user + system) of each child is reported beside its wall time: on a machine shared
 with other jobs the wall time also counts the waiting for a core, the CPU time does not.
 """
@@ -28,6 +28,8 @@ STEPS = {
     "import scipy.linalg": "import scipy.linalg",
     "import pint + UnitRegistry()": "import pint; pint.UnitRegistry()",
     "import sympy": "import sympy",
+    "import matplotlib (Figure + Agg)": "from matplotlib.figure import Figure; "
+                                        "from matplotlib.backends.backend_agg import FigureCanvasAgg",
     "import granulex": "import granulex",
     "import granulex + load_scene": f"import granulex; granulex.load_scene({SCENE!r})",
     "import granulex + first solve": f"import granulex; granulex.solve(granulex.load_scene({SCENE!r}))",
@@ -49,8 +51,9 @@ def measure(repeats: int = 5, log=print) -> dict:
     rows, cpu = {}, {}
     with tempfile.TemporaryDirectory() as tmp:
         commands = {name: [sys.executable, "-c", code] for name, code in STEPS.items()}
-        commands["granulex run (CLI, end to end)"] = [sys.executable, "-m", "granulex", "run", SCENE, "--out",
-                                                      str(Path(tmp) / "run")]
+        run = [sys.executable, "-m", "granulex", "run", SCENE, "--out", str(Path(tmp) / "run")]
+        commands["granulex run (CLI, end to end)"] = run
+        commands["granulex run --no-plot"] = run + ["--no-plot"]
         for name, argv in commands.items():
             times = [_times(argv) for _ in range(repeats)]
             rows[name] = statistics.median(t[0] for t in times)

@@ -52,6 +52,15 @@ def test_run_writes_profiles_summary_and_figure(tmp_path, capsys):
     assert (out / "profiles.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_run_no_plot_writes_the_tables_and_no_picture(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["run", "symmetric_couette", "--out", str(out), "--points", "32", "--no-plot"]) == 0
+    assert (out / "profiles.csv").is_file() and (out / "summary.json").is_file()
+    assert not (out / "profiles.png").exists()
+    wrote = [line for line in capsys.readouterr().out.splitlines() if "wrote" in line]
+    assert wrote == [f"  wrote {out / 'profiles.csv'}, {out / 'summary.json'}"]
+
+
 def test_run_accepts_a_path(tmp_path):
     path = _write(tmp_path, example_dict("symmetric_couette"))
     assert main(["run", str(path), "--out", str(tmp_path / "o"), "--points", "32"]) == 0
