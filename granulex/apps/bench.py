@@ -35,6 +35,7 @@ import numpy as np
 from ..io.api import solve
 from ..io.convert import problem_from_scene
 from ..io.scene import load_scene
+from ..solvers.richardson import profile_at
 from .progress import note, steps
 
 FIELDS = ("u", "w", "nu")
@@ -111,10 +112,12 @@ def _adi(problem, grid):
 # ------------------------------------------------------------------ references and errors
 def reference_1d(problem, n: int, model=None):
     """The extrapolated default solution on n (with n/2 and n/4), Newton converged to near
-    round-off (REFERENCE_TOLERANCE): ((x, fields), its own error estimate). Its error is
-    ~1e-11 where the solution is smooth and ~1e-9 where it crosses a kink."""
+    round-off (REFERENCE_TOLERANCE): ((x, fields, its nodes on kinks), its own error
+    estimate). Its error is ~1e-12 (on a grid with a node on each kink it crosses)."""
     sol = solve(problem, n=n, model=model, extrapolate=True, tol=REFERENCE_TOLERANCE)
-    return (sol.y_over_H, {"u": sol.u_over_U, "w": sol.sqrtT_over_U, "nu": sol.nu}), sol.error
+    x = sol.y_over_H
+    on_kinks = [int(np.argmin(np.abs(x - k))) for k in sol.provenance.get("nodes_at_kinks_x_over_H", [])]
+    return (x, {"u": sol.u_over_U, "w": sol.sqrtT_over_U, "nu": sol.nu}, on_kinks), sol.error
 
 
 def reference_2d(problem, grid: tuple):
@@ -125,8 +128,11 @@ def reference_2d(problem, grid: tuple):
 
 
 def error_1d(x, fields, ref) -> float:
-    xr, fr = ref
-    return float(max(np.max(np.abs(np.asarray(fields[k]) - np.interp(x, xr, fr[k]))) for k in FIELDS))
+    """Max-norm error of ``fields`` at the nodes x against the reference, interpolated there by
+    cubics that stop at its nodes on kinks (exact where the nodes coincide; linear interpolation
+    of an n = 8192 reference would err by ~1e-9 between its nodes)."""
+    xr, fr, on_kinks = ref
+    return float(max(np.max(np.abs(np.asarray(fields[k]) - profile_at(x, xr, fr[k], on_kinks))) for k in FIELDS))
 
 
 def error_2d(grid, fields, ref) -> float:

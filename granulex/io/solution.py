@@ -71,16 +71,17 @@ def _versions() -> dict:
     return out
 
 
-def extrapolated_summary(fine: dict, coarse: dict) -> dict:
+def extrapolated_summary(fine: dict, coarse: dict, breaks=()) -> dict:
     """A model's summary of the fine grid with its profiles, fields and wall quantities
     Richardson-extrapolated with those of the grid twice as coarse
-    (granulex.solvers.richardson.extrapolate_array; coordinates agree at the common nodes, so
-    they are unchanged); the residual, energy budget, mean loading and effect scalars stay
+    (granulex.solvers.richardson.extrapolate_array, whose interpolated correction stops at
+    the coarse grid's nodes ``breaks`` fitted to kinks; coordinates agree at the common nodes,
+    so they are unchanged); the residual, energy budget, mean loading and effect scalars stay
     those of the fine grid."""
 
     def ext(f, c):
         if isinstance(f, np.ndarray) and nested(f, c) and np.issubdtype(f.dtype, np.number):
-            return extrapolate_array(np.real(f), np.real(c))
+            return extrapolate_array(np.real(f), np.real(c), breaks=breaks if np.ndim(f) == 1 else ())
         return f
 
     out = dict(fine)
@@ -151,7 +152,8 @@ class Solution:
         if refined.extrapolated:
             with warnings_module.catch_warnings():  # the coarse grid's validity notes are the fine one's
                 warnings_module.simplefilter("ignore")
-                out = extrapolated_summary(out, refined.coarse[0].profiles(refined.coarse[1]))
+                out = extrapolated_summary(out, refined.coarse[0].profiles(refined.coarse[1]),
+                                           refined.coarse[0].fitted_nodes)
         nu_all = np.asarray(out["extra"].get("nu_2d", out["nu"])).ravel()
         warnings = []
         j = int(np.argmax(nu_all))
@@ -191,7 +193,8 @@ class Solution:
                       "side_walls": [w.describe() for w in pb.side_walls],
                       "e_eff": pb.e_eff, "model": model.name, "grid_intervals": list(model.grid),
                       "method": model.method, "error_estimate": refined.estimate,
-                      "kinks": list(refined.kinks)}
+                      "kinks": list(refined.kinks),
+                      "nodes_at_kinks_x_over_H": [float(model.x[j] / pb.H) for j in model.fitted_nodes]}
         return cls(
             title=scene.title if scene else "",
             y_over_H=out["x_over_H"], r_over_sigma=out["r_over_sigma"],

@@ -65,6 +65,9 @@ class DiscreteModel(abc.ABC):
     problem: object
     grid: tuple
     field_names: tuple
+    #: indices of the interior nodes a grid fitted to kinks placed on them (the error
+    #: expansion is smooth on each side; an extrapolation's interpolated correction stops there)
+    fitted_nodes: tuple = ()
 
     # ------------------------------------------------------------------ compatibility
     @classmethod
@@ -178,15 +181,36 @@ class DiscreteModel(abc.ABC):
         return self.residual(z, parts=True)[2]
 
     def kinks(self, z) -> list[str]:
-        """Where a converged state crosses a kink of its closures — a switch between two
-        branches, continuous but with a jump in slope, such as g₀ changing form at ν_f — in
-        words. Between nodes a kink leaves the discretisation error erratic in h, so the
-        error of an extrapolated solution is estimated conservatively there
+        """Where a converged state crosses a kink of its closures or walls — a switch between
+        two branches, continuous but with a jump in slope, such as g₀ changing form at ν_f —
+        in words (the first crossing of each of :meth:`kink_functions`). Between nodes a kink
+        leaves the discretisation error erratic in h, so an extrapolated solution either puts
+        a node on it (:attr:`fitted_nodes`) or estimates its error conservatively there
         (granulex.solvers.richardson)."""
-        rd = self.problem.closures.get("radial_distribution")
-        nu = self.fields(z)["nu"]
-        return [f"g₀ '{rd.name}' changes form at ν = {value:g}, {self.locate(j)}"
-                for value in getattr(rd, "kinks", ()) for j in sign_changes(nu - value)[:1]]
+        return [f"{what}, {self.locate(j)}" for what, f in self.kink_functions(self.fields(z))
+                for j in sign_changes(f)[:1]]
+
+    def kink_functions(self, fields) -> list[tuple[str, np.ndarray]]:
+        """(what, f): functions of the nodal ``fields`` (:meth:`fields`) whose change of sign
+        is a kink — here the radial distribution's kinks ν = ν_k, as P/(ρ_sT)(ν) − P/(ρ_sT)(ν_k)
+        where the problem has a transport closure: ν itself has a jump in slope at ν_k, P/T
+        is smooth there, so its roots interpolate to second order between nodes."""
+        closures = self.problem.closures
+        rd = closures.get("radial_distribution")
+        level = ((lambda nu: closures["transport"].pressure(nu, rd.G(nu))) if "transport" in closures
+                 else (lambda nu: nu))
+        return [(f"g₀ '{rd.name}' changes form at ν = {value:g}", level(fields["nu"]) - level(value))
+                for value in getattr(rd, "kinks", ())]
+
+    def kink_positions(self, fields) -> list[float]:
+        """Coordinates of the kinks the nodal ``fields`` cross, for a grid fitted to them;
+        none by default (a model without fitted grids)."""
+        return []
+
+    def fitted_model(self, positions, intervals: int):
+        """The model class whose grids have nodes at the kinks at ``positions`` for grids of
+        intervals × 2^k, or None (by default: the model has only uniform grids)."""
+        return None
 
 
 def collect_extra_sources(model, s) -> dict:
@@ -211,6 +235,8 @@ def profile_name(key: str) -> str:
 def sign_changes(a) -> list[int]:
     """Flat indices of the nodes after which ``a`` changes sign along some axis."""
     a = np.sign(np.real(np.asarray(a)))
+    if a.ndim == 1:
+        return np.flatnonzero(np.diff(a)).tolist()
     found = set()
     for axis in range(a.ndim):
         idx = np.argwhere(np.diff(a, axis=axis) != 0)

@@ -168,9 +168,8 @@ def compiled_kernel(model) -> tuple[CompiledKernel | None, str]:
         return None, spec
     ints, doubles, n_effects = spec
     ints = np.concatenate([[model.n], ints]).astype(np.intc)
-    doubles = np.concatenate([[model.h], doubles])
-    plan = native.plan(ints, doubles, np.ascontiguousarray(model.r, dtype=float),
-                       np.ascontiguousarray(model.rf, dtype=float), np.ascontiguousarray(model.volume, dtype=float))
+    plan = native.plan(ints, doubles, *(np.ascontiguousarray(a, dtype=float) for a in (
+        model.r, model.rf, model.volume, np.broadcast_to(model.h, (model.n,)))))
     return CompiledKernel(plan, (model.n + 1) * model.nf, model.band, n_effects), ""
 
 

@@ -16,7 +16,7 @@ banded LU.
 
 from __future__ import annotations
 
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import ClassVar
 
 import numpy as np
@@ -27,6 +27,51 @@ from .planes import ImposedPlanes, check_planes
 
 
 COLOURS_TIMES_UNKNOWNS = 24_000  # the size of one batched complex-step evaluation of the residual
+MIN_SEGMENT = 0.05  # the shortest segment of a grid fitted to kinks, in uniform intervals
+_FITTED: dict = {}  # (model class, breaks, counts) -> the class fitted to them (FV1DModel.fitted_to)
+
+
+def segment_counts(H: float, positions, intervals: int) -> tuple[tuple, tuple]:
+    """The kinks at ``positions`` (x in σ) that get a node on a grid of ``intervals``
+    intervals over [0, H], and the intervals of each segment between walls and kinks: in
+    proportion to its length (largest remainders), at least one. A kink closer than
+    MIN_SEGMENT uniform intervals to a wall or to a kink already taken gets none (its own
+    error term stays): that bounds the ratio of neighbouring intervals."""
+    min_gap = MIN_SEGMENT * H / intervals
+    breaks = []
+    for x in sorted(positions):
+        if min_gap <= x <= H - min_gap and (not breaks or x - breaks[-1] >= min_gap):
+            breaks.append(float(x))
+    if breaks and H - breaks[-1] < min_gap:
+        breaks.pop()
+    if not breaks:
+        return (), ()
+    lengths = np.diff([0.0, *breaks, H])
+    share = lengths / H * intervals
+    counts = np.maximum(np.floor(share).astype(int), 1)
+    while counts.sum() < intervals:  # largest remainders first
+        counts[np.argmax(share - counts)] += 1
+    while counts.sum() > intervals:
+        counts[np.argmax(np.where(counts > 1, counts - share, -np.inf))] -= 1
+    return tuple(breaks), tuple(int(c) for c in counts)
+
+
+@lru_cache(maxsize=256)
+def fitted_nodes(H: float, n: int, breaks: tuple, counts: tuple):
+    """The nodes of the grid of ``n`` intervals (a multiple of sum(counts)) with a node at each
+    x of ``breaks`` and counts × n/sum(counts) uniform intervals in each segment (read-only:
+    one array per grid, as every solve of a family builds its models anew)."""
+    base = sum(counts)
+    if n % base:
+        raise ValueError(f"a grid fitted to kinks with {base} intervals takes multiples of {base}, not {n}")
+    per_segment = np.asarray(counts) * (n // base)
+    edges = np.array([0.0, *breaks, H])
+    segment = np.repeat(np.arange(len(per_segment)), per_segment)
+    first = np.concatenate([[0], np.cumsum(per_segment)[:-1]])
+    step = np.diff(edges) / per_segment
+    x = np.append(edges[segment] + (np.arange(n) - first[segment]) * step[segment], H)
+    x.flags.writeable = False
+    return x
 
 
 class FV1DModel(DiscreteModel):
@@ -55,20 +100,71 @@ class FV1DModel(DiscreteModel):
         check_planes(problem)
 
     def _set_grid(self, n: int):
-        """Nodes x_j = jH/n, the metric (r = r₀ + x in an annulus, 1 in a channel; r at the
-        faces and where the momentum fluxes sit) and the control-volume widths (half cells at
-        the walls)."""
+        """Nodes x_j, the metric (r = r₀ + x in an annulus, 1 in a channel; r at the faces and
+        where the momentum fluxes sit) and the control-volume widths (half cells at the walls).
+        The grid is uniform, x_j = jH/n, or — for a class made by :meth:`fitted_to` — uniform
+        within each segment between the walls and the kinks it is fitted to (``h`` is then the
+        array of the interval widths)."""
         pb = self.problem
         self.n = n
         self.grid = (n,)
-        self.h = pb.H / n
-        self.x = np.linspace(0.0, pb.H, n + 1)
+        if self.fitted_breaks:
+            self.x = fitted_nodes(pb.H, n, self.fitted_breaks, self.fitted_counts)
+            self.h = np.diff(self.x)
+            self.fitted_nodes = tuple(int(k) for k in np.cumsum(self.fitted_counts)[:-1] * (n // sum(self.fitted_counts)))
+        else:
+            self.h = pb.H / n
+            self.x = np.linspace(0.0, pb.H, n + 1)
         cyl = pb.metric == "cylindrical"
         self.r = pb.r0 + self.x if cyl else np.ones(n + 1)
         self.rf = 0.5 * (self.r[1:] + self.r[:-1])
         self.r_flux = np.concatenate([self.r[:1], self.rf, self.r[-1:]])  # where momentum fluxes sit
-        self.volume = np.full(n + 1, self.h)  # control-volume widths
-        self.volume[[0, -1]] = 0.5 * self.h
+        h = np.broadcast_to(self.h, (n,))
+        self.volume = np.concatenate([0.5 * h[:1], 0.5 * (h[1:] + h[:-1]), 0.5 * h[-1:]])  # control-volume widths
+
+    # ------------------------------------------------------------------ grids fitted to kinks
+    #: a class made by fitted_to: the kinks' x (in σ) its grids have nodes at, and the intervals
+    #: of each segment between walls and kinks on the coarsest grid of the family
+    fitted_breaks: ClassVar[tuple[float, ...]] = ()
+    fitted_counts: ClassVar[tuple[int, ...]] = ()
+    #: whether this model's residual is written for non-uniform grids (a subclass whose
+    #: equations use a uniform spacing says False)
+    nonuniform_grids: ClassVar[bool] = False
+
+    @classmethod
+    def fitted_to(cls, breaks: tuple, counts: tuple) -> type:
+        """The model class whose grids put a node at each x in ``breaks`` (σ), with
+        ``counts`` intervals in the segments between them on a grid of sum(counts) intervals
+        (and 2^k × counts on the grids 2^k times as fine, so that the grids nest)."""
+        cls = cls.__bases__[0] if cls.fitted_breaks else cls  # refitting a fitted class: its parent's
+        key = (cls, tuple(breaks), tuple(counts))
+        if key not in _FITTED:
+            _FITTED[key] = type(cls.__name__, (cls,), {"fitted_breaks": key[1], "fitted_counts": key[2],
+                                                       "__module__": cls.__module__, "__qualname__": cls.__qualname__,
+                                                       "__doc__": cls.__doc__})
+        return _FITTED[key]
+
+    def kink_positions(self, fields) -> list[float]:
+        """x (σ) where the nodal ``fields`` (u, w, ν: :meth:`fields`, or an extrapolation of
+        them) cross a kink: the roots of :meth:`kink_functions`, linear between nodes."""
+        x, out = self.x, []
+        for _, f in self.kink_functions(fields):
+            f = np.real(np.asarray(f, dtype=float))
+            for j in sign_changes(f):
+                den = f[j + 1] - f[j]
+                out.append(float(x[j] - f[j] * (x[j + 1] - x[j]) / den) if den else float(x[j]))
+        return sorted(out)
+
+    def fitted_model(self, positions, intervals: int) -> type | None:
+        """The model class fitted to the kinks at ``positions`` (σ) for a family of grids of
+        intervals × 2^k (:func:`segment_counts`), or None when this model has no non-uniform
+        grids or no kink is far enough from the walls and from the others to take a node."""
+        if not self.nonuniform_grids or self.extra_fields or self.planes:
+            return None  # an effect's field or an imposed plane may assume a uniform spacing
+        breaks, counts = segment_counts(self.problem.H, positions, intervals)
+        if not breaks:
+            return None
+        return type(self).fitted_to(breaks, counts)
 
     @classmethod
     def default_grid(cls, points: int, problem) -> tuple:
@@ -178,18 +274,16 @@ class FV1DModel(DiscreteModel):
         slip is −u and N = P, so S = (S/N)(−u, w) P (3.27) and Q = (Q/(N√T))(−u, w) P w (3.28)."""
         return wall.stress_ratio(-s.u, s.w) * s.P, wall.energy_flux(-s.u, s.w) * s.P * s.w
 
-    def kinks(self, z) -> list[str]:
-        """The closures' kinks, and where a side wall's contact switches branch (its
-        :meth:`~granulex.physics.boundaries.Wall.switches` at slip −u)."""
-        out = super().kinks(z)
+    def kink_functions(self, fields) -> list[tuple[str, np.ndarray]]:
+        """The closures' kinks, and the functions whose sign change switches a side wall's
+        contact (its :meth:`~granulex.physics.boundaries.Wall.switches` at slip −u)."""
+        out = super().kink_functions(fields)
         if self.problem.side_walls and "side_walls" in {e.name for e in self.effects}:
-            nodes = self.fields(z)
             for name, wall in zip(("front", "rear"), self.problem.side_walls):  # z = +W/2, −W/2
                 switches = getattr(wall, "switches", None)  # a Wall (a mixture's boundary has its species')
                 if switches is None:
                     continue
-                for what, f in switches(-nodes["u"], nodes["w"]).items():
-                    out += [f"side wall {name!r}: {what}, {self.locate(j)}" for j in sign_changes(f)[:1]]
+                out += [(f"side wall {name!r}: {what}", f) for what, f in switches(-fields["u"], fields["w"]).items()]
         return out
 
     def effect_momentum_terms(self, s, pressure_scale: float = 1.0):

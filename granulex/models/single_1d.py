@@ -40,6 +40,7 @@ class SingleSpecies1D(FV1DModel):
     name = "fully_developed_1d"
     base_fields = ("u", "lnT", "lnP", "I")
     log_fields = ("lnT", "lnP")
+    nonuniform_grids = True  # every face and interval below has its own width h_j
 
     def __init__(self, problem, n: int):
         super().__init__(problem, n)

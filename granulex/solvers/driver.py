@@ -20,10 +20,16 @@ from ..core.errors import ConvergenceError, OptionError
 from .continuation import Attempt, Continuation, homotopy
 from .diagnose import FALLBACK_HINT, best_hint, diagnose
 from .newton import newton_with_restarts, pseudo_transient
+from .richardson import extrapolate as extrapolate_fields
 from .richardson import extrapolation_error, richardson
 
 MAX_INTERVALS = 16384  # the finest grid solve_refined tries
 SEQUENCE_FROM = 32  # an extrapolated solve starts on a grid of 32-63 intervals (or n/4 when coarser)
+MAX_REFITS = 2  # solves of an extrapolated family again on grids refitted to its kinks (one suffices, measured)
+#: a fitted node closer to its kink than KINK_TOLERANCE × H/n², i.e. than a fraction of h²/H,
+#: stays put (the offset δ leaves an error term ∝ δh in the extrapolation, which stays below
+#: its h³ terms)
+KINK_TOLERANCE = 1.0
 
 
 def model_class(name: str):
@@ -160,7 +166,11 @@ def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rt
     whose solution starts the finer ones) for a Richardson estimate; with ``extrapolate``, also
     on a grid four times as coarse, and the solution is the Richardson extrapolation of the two
     finest, whose error the third estimates (granulex.solvers.richardson). With ``rtol``,
-    double the grid until the estimate meets it (at most MAX_INTERVALS)."""
+    double the grid until the estimate meets it (at most MAX_INTERVALS).
+
+    An extrapolated solution whose model has non-uniform grids is solved on grids with a node
+    on each kink it crosses (:func:`fit_kinks`), so that every grid of the family sees each
+    kink at the same place and the error expansion is smooth in h again."""
     levels = 3 if extrapolate else 2
     factor = 2 ** (levels - 1)
     if any(g % factor for g in grid) or any(g // factor < 2 for g in grid):
@@ -174,23 +184,39 @@ def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rt
     first = solve_problem(problem, start, tol, max_iter, model_cls=model_cls, continuation=continuation)
     iterations = len(first[2]) - 1
     path = first[3]
-    while first[0].grid != tuple(g // factor for g in grid):
+    coarsest = tuple(g // factor for g in grid)
+    while 2 * first[0].grid[0] < coarsest[0]:
         first = solve_problem(problem, tuple(2 * g for g in first[0].grid), tol, max_iter,
                               guess=(first[1], first[0]), model_cls=model_cls)
+        iterations += len(first[2]) - 1
+    if extrapolate:  # a node on each kink the solution so far crosses, on the coarsest grid of the family
+        model_cls = first[0].fitted_model(first[0].kink_positions(first[0].fields(first[1])),
+                                          int(np.prod(coarsest))) or model_cls
+    if first[0].grid != coarsest or type(first[0]) is not model_cls:
+        first = solve_problem(problem, coarsest, tol, max_iter, guess=(first[1], first[0]), model_cls=model_cls)
         iterations += len(first[2]) - 1
     chain = [first]
     for k in range(levels - 2, 0, -1):
         chain.append(solve_problem(problem, tuple(g // 2**k for g in grid), tol, max_iter,
                                    guess=(chain[-1][1], chain[-1][0]), model_cls=model_cls))
         iterations += len(chain[-1][2]) - 1
+    if extrapolate:  # the kinks located on the extrapolation of the two coarser grids: cheap to refit there
+        chain, positions, more = refit_family(problem, chain, grid, tol, max_iter, refits=1)
+        iterations += more
+        model_cls = type(chain[-1][0])
     while True:
         fine = solve_problem(problem, grid, tol, max_iter, guess=(chain[-1][1], chain[-1][0]), model_cls=model_cls)
         chain.append(fine)
         iterations += len(fine[2]) - 1
         kinks = ()
         if extrapolate:
+            chain, positions, more = refit_family(problem, chain[-3:], grid, tol, max_iter)
+            iterations += more
+            fine = chain[-1]
+            model_cls = type(fine[0])
             kinks = tuple(fine[0].kinks(fine[1]))
-            err, estimate = extrapolation_error(fine[:2], chain[-2][:2], chain[-3][:2], kinks)
+            err, estimate = extrapolation_error(fine[:2], chain[-2][:2], chain[-3][:2], kinks,
+                                                fitted=bool(positions) and on_nodes(fine[0], positions, grid))
         else:
             err = richardson(fine[:2], chain[-2][:2])
             estimate = "Richardson: the difference of the two finest grids / 3"
@@ -200,3 +226,52 @@ def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rt
     model, z, hist, fine_path = fine
     return Refined(model, z, hist, path + fine_path, err, iterations, estimate,
                    coarse=chain[-2][:2] if extrapolate else None, kinks=kinks)
+
+
+def on_nodes(model, positions, grid: tuple) -> bool:
+    """Whether each kink at ``positions`` is within KINK_TOLERANCE × H/n² of a node of the
+    model's grid fitted to kinks, n the intervals of ``grid`` (the finest of the family)."""
+    if not model.fitted_nodes:
+        return False
+    nodes = model.x[list(model.fitted_nodes)]
+    tolerance = KINK_TOLERANCE * model.problem.H / int(np.prod(grid)) ** 2
+    return all(np.min(np.abs(nodes - x)) <= tolerance for x in positions)
+
+
+def refit_family(problem, family: list, grid: tuple, tol: float, max_iter: int, refits: int = MAX_REFITS):
+    """A family of nested solves (coarsest first) refitted to its kinks until they stay put
+    (at most ``refits`` times, :func:`fit_kinks`), the kinks located on the extrapolation of
+    its two finest grids — far better than on one grid: (the family, the kinks' positions,
+    the Newton iterations of the new solves). With ``refits`` = 1 the refitted family is not
+    checked again (the positions returned are those it was fitted to)."""
+    iterations = 0
+    for k in range(refits + 1):
+        positions = family[-1][0].kink_positions(extrapolate_fields(family[-1][:2], family[-2][:2]))
+        refit = fit_kinks(problem, family, positions, grid, tol, max_iter)
+        if refit is None:
+            break
+        family, more = refit
+        iterations += more
+        if k + 1 == refits:
+            break
+    return family, positions, iterations
+
+
+def fit_kinks(problem, solved: list, positions, grid: tuple, tol: float, max_iter: int):
+    """The solves ``solved`` (a family of nested grids, coarsest first) solved again, each
+    from the solve it replaces, on grids with a node on each kink at ``positions`` that such
+    a grid can take (the model's :meth:`~granulex.models.base.DiscreteModel.fitted_model`,
+    segments counted on the coarsest grid): (the new solves, their Newton iterations) — or
+    None when the model has no such grids, there is no kink to fit, the nodes fitted already
+    sit on those kinks (:func:`on_nodes`, for a family whose finest grid is ``grid``), or a
+    solve on the new grids fails (the family solved so far stands)."""
+    model = solved[-1][0]
+    fitted = model.fitted_model(positions, int(np.prod(solved[0][0].grid)))
+    if fitted is None or (len(fitted.fitted_breaks) == len(model.fitted_nodes)
+                          and on_nodes(model, fitted.fitted_breaks, grid)):
+        return None
+    try:
+        out = [solve_problem(problem, m.grid, tol, max_iter, guess=(z, m), model_cls=fitted) for m, z, *_ in solved]
+    except ConvergenceError:
+        return None
+    return out, sum(len(s[2]) - 1 for s in out)

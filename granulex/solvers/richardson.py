@@ -12,6 +12,8 @@ intervals) wraps around.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 SCHEME_ORDER = 2.0
@@ -20,6 +22,11 @@ SCHEME_ORDER = 2.0
 #: order on the bundled smooth scenes is 3.5-4 (2⁴ − 1 = 15 underestimated their true error by
 #: up to 1.8×; docs/accuracy.md)
 EXTRAPOLATED_DIVISOR = 7.0
+#: the same on grids with a node on each kink (granulex.solvers.driver.fit_kinks): 2² − 1, i.e.
+#: only second order assumed of the extrapolation's remainder — its observed order there is
+#: 3-3.5 once every kink has its node, but /7 underestimated the true error of the Fig. 3.5
+#: annulus by up to 1.6× on coarse grids (n = 64), where its segments are one interval long
+FITTED_DIVISOR = 3.0
 
 
 def richardson(fine: tuple, coarse: tuple, order: float = SCHEME_ORDER) -> dict:
@@ -84,30 +91,109 @@ def upsample(c, periodic: bool = False):
     return out
 
 
-def extrapolate_array(fine, coarse, order: float = SCHEME_ORDER):
+def extrapolate_array(fine, coarse, order: float = SCHEME_ORDER, breaks=()):
     """f_h + (f_h − f_2h)/(2^p − 1) at every node of the fine grid: at the common nodes, and with
-    the correction (an O(h²) smooth function) interpolated between them (:func:`upsample`)."""
+    the correction (an O(h²) smooth function) interpolated between them (:func:`upsample`) —
+    in 1-D, separately on each side of the coarse grid's nodes ``breaks`` (the kinks a grid is
+    fitted to, where the correction is smooth only on each side)."""
     fine, coarse = np.asarray(fine, dtype=float), np.asarray(coarse, dtype=float)
-    return fine + upsample((every_other(fine) - coarse) / (2.0**order - 1.0), periodic(fine, coarse))
+    correction = (every_other(fine) - coarse) / (2.0**order - 1.0)
+    if not breaks:
+        return fine + upsample(correction, periodic(fine, coarse))
+    out = upsample(correction)
+    index, nodes, weights = _open_stencils(len(correction), tuple(int(b) for b in breaks))
+    out[index] = np.sum(weights * correction[nodes], axis=1)
+    return fine + out
+
+
+@lru_cache(maxsize=256)
+def _open_stencils(size: int, breaks: tuple) -> tuple:
+    """Where the correction of a 1-D array of ``size`` coarse nodes is interpolated without
+    crossing or touching its ``breaks`` (coarse nodes on kinks): (indices of the upsampled
+    array, coarse nodes (k × 4), Lagrange weights (k × 4)).
+
+    The cubic midpoint stencils of :func:`upsample` that reach a break are replaced by the
+    four nearest nodes of the midpoint's own segment, the break itself left out: at a node
+    on a kink a field such as ν (which has a jump in slope there) takes the branch of its own
+    discrete value, which may be the other side's, so the correction there is the limit from
+    one side only. A segment with fewer than four other nodes is interpolated within itself,
+    its ends included (there the one-sided limit is the lesser error)."""
+    def stencil(i):  # the coarse nodes upsample's midpoint i + ½ uses
+        lo = min(max(i - 1, 0), size - 4) if size >= 4 else 0
+        return range(lo, min(lo + 4, size)) if size >= 4 else (i, i + 1)
+
+    edges = [0, *breaks, size - 1]
+    index, nodes, weights = [], [], []
+    for a, b in zip(edges[:-1], edges[1:]):
+        bad = {a} if a > 0 else set()
+        bad |= {b} if b < size - 1 else set()
+        inner = np.array([k for k in range(a, b + 1) if k not in bad])
+        if len(inner) < 4:  # too short to do without its ends: upsample within the segment, ends included
+            bad, inner = set(), np.arange(a, b + 1)
+        for i in sorted({a, a + 1, b - 2, b - 1} & set(range(a, b))):
+            if all(a <= k <= b and k not in bad for k in stencil(i)):
+                continue
+            t = i + 0.5
+            near = np.sort(inner[np.argsort(np.abs(inner - t), kind="stable")[:4]])
+            w = np.array([np.prod([(t - q) / (p - q) for q in near if q != p]) for p in near])
+            index.append(2 * i + 1)
+            nodes.append(np.pad(near, (0, 4 - len(near)), constant_values=near[0]))
+            weights.append(np.pad(w, (0, 4 - len(near))))
+    return (np.array(index, dtype=int), np.array(nodes, dtype=int).reshape(-1, 4),
+            np.array(weights, dtype=float).reshape(-1, 4))
 
 
 def extrapolate(fine: tuple, coarse: tuple) -> dict:
     """The Richardson-extrapolated fields (u, √T, ν, ...) of the fine solution, at its nodes."""
     (mf, zf), (mc, zc) = fine, coarse
     ff, fc = mf.fields(zf), mc.fields(zc)
-    return {k: extrapolate_array(ff[k], fc[k]) for k in ff}
+    return {k: extrapolate_array(ff[k], fc[k], breaks=mc.fitted_nodes) for k in ff}
 
 
-def extrapolation_error(finest: tuple, middle: tuple, coarsest: tuple, kinks=()) -> tuple[dict, str]:
+def extrapolation_error(finest: tuple, middle: tuple, coarsest: tuple, kinks=(), fitted: bool = False
+                        ) -> tuple[dict, str]:
     """Error estimate of the extrapolation of ``finest`` with ``middle`` from that of ``middle``
     with ``coarsest``: max |E_h − E_2h| / 7 at the common nodes, per field — or, where the
-    solution crosses a kink of its closures or walls (``kinks``, from ``model.kinks``), which
-    leaves the extrapolation's error erratic in h, the undivided difference |E_h − E_2h|.
-    Returns (estimate by field, how it was made)."""
+    solution crosses a kink of its closures or walls (``kinks``, from ``model.kinks``) between
+    nodes, which leaves the extrapolation's error erratic in h, the undivided difference
+    |E_h − E_2h|. On grids ``fitted`` with a node on each kink the error expands in powers of
+    h again, but the kinks' nodes add odd powers and short segments keep it from its
+    asymptotic order for longer: the divisor is FITTED_DIVISOR. Returns (estimate by field,
+    how it was made)."""
     fine, coarse = extrapolate(finest, middle), extrapolate(middle, coarsest)
-    divisor = 1.0 if kinks else EXTRAPOLATED_DIVISOR
+    erratic = bool(kinks) and not fitted
+    divisor = 1.0 if erratic else FITTED_DIVISOR if kinks else EXTRAPOLATED_DIVISOR
     est = {k: float(np.max(np.abs(every_other(fine[k]) - coarse[k])) / divisor) for k in fine}
-    how = ("Richardson extrapolation of the two finest grids; error estimated from the third "
+    how = ("Richardson extrapolation of the two finest grids"
+           + (f" on grids with a node on each kink ({'; '.join(kinks)})" if kinks and fitted else "")
+           + "; error estimated from the third "
            + (f"as the undivided difference of the two extrapolations (the solution crosses a kink: {'; '.join(kinks)})"
-              if kinks else f"as the difference of the two extrapolations / {EXTRAPOLATED_DIVISOR:g}"))
+              if erratic else f"as the difference of the two extrapolations / {divisor:g}"))
     return est, how
+
+
+def profile_at(x, nodes, values, breaks=()):
+    """A nodal profile (``values`` at the increasing ``nodes``) at the points ``x``: exact at
+    the nodes, cubic (the four nearest nodes) between them, never across the nodes listed in
+    ``breaks`` (indices of nodes on kinks, where the profile is smooth on each side only; one-
+    sided near them and near the ends). For comparing solutions on grids that do not nest,
+    e.g. with a reference fitted to its kinks."""
+    nodes, values, x = np.asarray(nodes, dtype=float), np.asarray(values, dtype=float), np.asarray(x, dtype=float)
+    last = len(nodes) - 1
+    j = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, last - 1)  # x in [nodes[j], nodes[j + 1]]
+    edges = np.array([0, *sorted(breaks), last])
+    seg = np.clip(np.searchsorted(edges, j, side="right") - 1, 0, len(edges) - 2)
+    a, b = edges[seg], edges[seg + 1]
+    lo = np.clip(np.minimum(j - 1, b - 3), a, None)
+    stencil = lo[:, None] + np.arange(4)
+    valid = stencil <= b[:, None]  # a segment of fewer than four nodes: what it has
+    xs = nodes[np.minimum(stencil, last)]
+    out = np.zeros_like(x)
+    for p in range(4):
+        weight = valid[:, p].astype(float)
+        for q in range(4):
+            if q != p:
+                use = valid[:, p] & valid[:, q]
+                weight *= np.where(use, (x - xs[:, q]) / np.where(use, xs[:, p] - xs[:, q], 1.0), 1.0)
+        out += weight * values[np.minimum(stencil[:, p], last)]
+    return out

@@ -7,6 +7,8 @@ import pytest
 import granulex
 from granulex.core.errors import OptionError
 from granulex.io.convert import problem_from_scene
+from granulex.solvers.driver import model_class, solve_problem, solve_refined
+from granulex.solvers.richardson import profile_at
 from tests.conftest import assert_scene_error, example_dict, scene_from
 
 
@@ -14,20 +16,26 @@ def _profiles(sol):
     return {"u": sol.u_over_U, "w": sol.sqrtT_over_U, "nu": sol.nu}
 
 
+def nodes_on_kinks(sol) -> list[int]:
+    return [int(np.argmin(np.abs(sol.y_over_H - k))) for k in sol.provenance["nodes_at_kinks_x_over_H"]]
+
+
 @pytest.fixture(scope="module")
 def references():
-    """The extrapolation of n = 1024 with n = 512 (error ~1e-10 where smooth, ~1e-8 with kinks)."""
+    """The extrapolation of n = 1024 with n = 512 (error ~1e-10; the channel's on a grid with a
+    node on each of its kinks), and its nodes on kinks."""
     out = {}
     for name in ("symmetric_couette", "rectilinear_fig3_2"):
         pb = problem_from_scene(granulex.load_scene(name))
         sol = granulex.solve(pb, n=1024, extrapolate=True)
-        out[name] = (pb, sol.y_over_H, _profiles(sol))
+        out[name] = (pb, sol.y_over_H, _profiles(sol), nodes_on_kinks(sol))
     return out
 
 
 def true_error(sol, reference) -> float:
-    _, x, ref = reference
-    return max(float(np.max(np.abs(v - np.interp(sol.y_over_H, x, ref[k])))) for k, v in _profiles(sol).items())
+    """Against the reference, cubic between its nodes and never across its nodes on kinks."""
+    _, x, ref, on_kinks = reference
+    return max(float(np.max(np.abs(v - profile_at(sol.y_over_H, x, ref[k], on_kinks)))) for k, v in _profiles(sol).items())
 
 
 def test_the_extrapolated_solution_converges_faster_than_second_order(references):
@@ -49,14 +57,18 @@ def test_the_extrapolated_error_estimate_bounds_the_true_error_where_smooth(refe
 
 
 def test_a_kink_is_named_and_its_estimate_stays_on_the_safe_side(references):
-    """The Fig. 3.2 channel crosses the saturation of the side walls' friction flux (2.89):
-    the extrapolation's error is then erratic in n, and the estimate is the undivided
-    difference of two extrapolations."""
+    """The Fig. 3.2 channel crosses the saturation of the side walls' friction flux (2.89) at
+    two places 0.002 H apart: on grids too coarse to put a node on each (n = 32, 64: the
+    error is erratic in n) the estimate is the undivided difference of two extrapolations;
+    on finer ones each kink has its node and the estimate is divided again."""
     pb = references["rectilinear_fig3_2"][0]
     for n in (32, 64, 128, 256):
         sol = granulex.solve(pb, n=n, extrapolate=True)
         assert any("friction flux saturates (2.89)" in k for k in sol.provenance["kinks"])
-        assert "undivided" in sol.error_estimate_method
+        fitted = len(sol.provenance["nodes_at_kinks_x_over_H"]) == 2
+        assert fitted == (n >= 128), (n, sol.provenance["nodes_at_kinks_x_over_H"])
+        assert ("node on each kink" in sol.error_estimate_method) == fitted
+        assert ("undivided" in sol.error_estimate_method) == (not fitted)
         assert true_error(sol, references["rectilinear_fig3_2"]) <= sol.error
 
 
@@ -69,16 +81,23 @@ def test_rtol_with_extrapolation_meets_the_request(references):
 
 
 def test_extrapolated_outputs_keep_the_fine_grid_budget_and_extrapolate_the_walls():
-    plain = granulex.solve("rectilinear_fig3_2", n=64)
-    coarse = granulex.solve("rectilinear_fig3_2", n=32)
-    ext = granulex.solve("rectilinear_fig3_2", n=64, extrapolate=True)
-    assert ext.budget_closure < 1e-10 and ext.energy_budget == pytest.approx(plain.energy_budget, rel=1e-9)
-    for a, b, e in zip(plain.walls, coarse.walls, ext.walls):
+    """On the grids the extrapolation solved (the channel's: a node on one of its kinks at
+    n = 64), the budget is the fine grid's and the wall quantities are extrapolated."""
+    pb = problem_from_scene(granulex.load_scene("rectilinear_fig3_2"))
+    ext = granulex.solve(pb, n=64, extrapolate=True)
+    used = type(solve_refined(pb, model_class("fully_developed_1d"), (64,), 1e-10, 60, None, extrapolate=True).model)
+    assert used.fitted_breaks and ext.provenance["nodes_at_kinks_x_over_H"] == pytest.approx(
+        [x / pb.H for x in used.fitted_breaks], abs=1e-15)
+    (fine, zf), (coarse, zc) = (solve_problem(pb, n, model_cls=used)[:2] for n in (64, 32))
+    plain, coarse_plain = fine.summarise(zf), coarse.summarise(zc)
+    assert ext.budget_closure < 1e-10 and ext.energy_budget == pytest.approx(plain["budget"], rel=1e-9)
+    for a, b, e in zip(plain["walls"], coarse_plain["walls"], ext.walls):
         assert e["slip_over_U"] == pytest.approx((4 * a["slip_over_U"] - b["slip_over_U"]) / 3, rel=1e-9)
     assert ext.summary()["extrapolated"] is True and "Richardson extrapolation" in ext.summary()["error_estimate_method"]
     # the extrapolation moves the profiles by about the second-order scheme's error estimate
-    shift = np.max(np.abs(ext.u_over_U - plain.u_over_U))
-    assert 0.3 * plain.error <= shift <= 3 * plain.error
+    plain_error = np.max(np.abs(plain["u"][::2] - coarse_plain["u"])) / 3
+    shift = np.max(np.abs(ext.u_over_U - plain["u"]))
+    assert 0.3 * plain_error <= shift <= 3 * plain_error
 
 
 def test_bad_extrapolation_options_are_named():

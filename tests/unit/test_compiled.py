@@ -214,3 +214,24 @@ def test_a_build_from_other_kernel_sources_is_not_used(monkeypatch):
     assert module is None and "built from other kernel sources" in why
     monkeypatch.undo()
     assert compiled._load_native()[0] is not None
+
+
+@pytest.mark.parametrize("name", ["couette_fig3_5", "rectilinear_fig3_2", "body_force_fig3_4"])
+def test_on_a_grid_fitted_to_kinks_the_compiled_residual_is_still_the_python_one(name):
+    """Non-uniform intervals (a grid with nodes on kinks, granulex.models.fv1d.FV1DModel.fitted_to):
+    every face, interval and control volume has its own width in both kernels."""
+    pb = problem_from_scene(scene_from(VARIANTS[name]))
+    cls = SingleSpecies1D.fitted_to((0.113 * pb.H, 0.52 * pb.H, 0.53 * pb.H), (3, 10, 1, 10))
+    model = cls(pb, 48)
+    assert model.kernel is not None and np.ptp(np.diff(model.x)) > 0.3 * pb.H / 48
+    rng = np.random.default_rng(2)
+    z = model.initial_guess()
+    z = z + 0.05 * rng.standard_normal(z.size) * np.abs(z).mean()
+    kernel, model.kernel = model.kernel, None
+    R_python, J_python = model.residual(z), FV1DModel.jacobian(model, z)
+    budget = model.residual(z, parts=True)[2]
+    model.kernel = kernel
+    R, J = model.residual(z), model.jacobian(z)
+    assert np.max(np.abs(R - R_python)) <= 1e-13 * np.max(np.abs(R_python))
+    assert np.max(np.abs(J - J_python)) <= 1e-11 * np.max(np.abs(J_python))
+    assert sum(model.budget_terms(z).values()) == pytest.approx(sum(budget.values()), rel=1e-12, abs=1e-15)

@@ -30,9 +30,9 @@ enum { S_U, S_T, S_W, S_P, S_NU, S_G, S_ETA, S_KAPPA, S_R, S_S0, S_Q0, S_S1, S_Q
 typedef struct {
     int n, closure, n_side, n_eff;
     int wall_kind[2], side_kind[2], eff[MAX_EFFECTS];
-    double h, nu_bar, inv_RH, U[2], par[NPAR], pi_coef;
+    double nu_bar, inv_RH, U[2], par[NPAR], pi_coef;
     double wall_par[2][NWP], side_par[2][NWP];
-    double *r, *rf, *V;
+    double *r, *rf, *V, *h; /* h[f]: the width of interval f (a grid fitted to kinks is not uniform) */
     /* work, per node: T, w, P, nu, nu_l, nu_pi, eta, eta_l, eta_pi, kap, kap_l, kap_pi,
        force[4], eb[4], dP[4] */
     double *node;
@@ -48,6 +48,7 @@ static void plan_free(PyObject *capsule)
         free(p->r);
         free(p->rf);
         free(p->V);
+        free(p->h);
         free(p->node);
         free(p);
     }
@@ -132,7 +133,7 @@ static void node_quantities(Plan *p, const double *z, int j, double *c)
 static void evaluate(Plan *p, const double *z, double *R, double *ab)
 {
     const int n = p->n, N = (n + 1) * NF, band = 2 * NF - 1;
-    const double h = p->h;
+    const double *h = p->h;
     const double *r = p->r, *rf = p->rf, *V = p->V;
     double *q = p->node;
 
@@ -168,24 +169,25 @@ static void evaluate(Plan *p, const double *z, double *R, double *ab)
 
     if (ab) memset(ab, 0, sizeof(double) * (size_t)(2 * band + 1) * N);
 
-    /* face f between nodes f and f+1: momentum flux M = rf² η_f γ̇, heat flux H = rf κ_f ΔT/h and
+    /* face f between nodes f and f+1: momentum flux M = rf² η_f γ̇, heat flux H = rf κ_f ΔT/h_f and
        the production η_f γ̇², each with derivatives along (u, l, pi) of the left and right node */
 #define FACE(f, M, H, PR)                                                                         \
     double M[7], H[7], PR[7];                                                                     \
     {                                                                                             \
         const double *L = q + (size_t)(f) * NODE_K, *Rr = q + (size_t)((f) + 1) * NODE_K;         \
-        const double g = rf[f] * (z[NF * ((f) + 1)] / r[(f) + 1] - z[NF * (f)] / r[f]) / h;       \
-        const double gL = -rf[f] / (h * r[f]), gR = rf[f] / (h * r[(f) + 1]);                      \
+        const double hw = h[f];                                                                   \
+        const double g = rf[f] * (z[NF * ((f) + 1)] / r[(f) + 1] - z[NF * (f)] / r[f]) / hw;      \
+        const double gL = -rf[f] / (hw * r[f]), gR = rf[f] / (hw * r[(f) + 1]);                    \
         const double ef = 0.5 * (L[N_ETA] + Rr[N_ETA]), kf = 0.5 * (L[N_KAP] + Rr[N_KAP]);        \
         const double dT = Rr[N_T] - L[N_T], r2 = rf[f] * rf[f];                                   \
         M[0] = r2 * ef * g;                                                                       \
         M[1] = r2 * ef * gL; M[2] = r2 * 0.5 * L[N_ETAL] * g; M[3] = r2 * 0.5 * L[N_ETAP] * g;    \
         M[4] = r2 * ef * gR; M[5] = r2 * 0.5 * Rr[N_ETAL] * g; M[6] = r2 * 0.5 * Rr[N_ETAP] * g;  \
-        H[0] = rf[f] * kf * dT / h;                                                               \
-        H[1] = 0.0; H[2] = rf[f] * (0.5 * L[N_KAPL] * dT - kf * L[N_T]) / h;                      \
-        H[3] = rf[f] * 0.5 * L[N_KAPP] * dT / h;                                                  \
-        H[4] = 0.0; H[5] = rf[f] * (0.5 * Rr[N_KAPL] * dT + kf * Rr[N_T]) / h;                    \
-        H[6] = rf[f] * 0.5 * Rr[N_KAPP] * dT / h;                                                 \
+        H[0] = rf[f] * kf * dT / hw;                                                              \
+        H[1] = 0.0; H[2] = rf[f] * (0.5 * L[N_KAPL] * dT - kf * L[N_T]) / hw;                     \
+        H[3] = rf[f] * 0.5 * L[N_KAPP] * dT / hw;                                                 \
+        H[4] = 0.0; H[5] = rf[f] * (0.5 * Rr[N_KAPL] * dT + kf * Rr[N_T]) / hw;                   \
+        H[6] = rf[f] * 0.5 * Rr[N_KAPP] * dT / hw;                                                \
         PR[0] = ef * g * g;                                                                       \
         PR[1] = 2.0 * ef * g * gL; PR[2] = 0.5 * L[N_ETAL] * g * g; PR[3] = 0.5 * L[N_ETAP] * g * g; \
         PR[4] = 2.0 * ef * g * gR; PR[5] = 0.5 * Rr[N_ETAL] * g * g; PR[6] = 0.5 * Rr[N_ETAP] * g * g; \
@@ -250,21 +252,21 @@ static void evaluate(Plan *p, const double *z, double *R, double *ab)
         R[NF * j] = ru;
         R[NF * j + 1] = rT;
 
-        /* pressure row: π_{j+1} − π_j − ½h(dlnP_j + dlnP_{j+1}); the last row I_n − ν̄ */
+        /* pressure row: π_{j+1} − π_j − ½h_j(dlnP_j + dlnP_{j+1}); the last row I_n − ν̄ */
         if (j < n) {
             const double *nx = q + (size_t)(j + 1) * NODE_K;
             const double g0 = nd[N_DP] / P, g1 = nx[N_DP] / nx[N_P];
-            R[NF * j + 2] = z[NF * (j + 1) + 2] - z[NF * j + 2] - 0.5 * h * (g0 + g1);
+            R[NF * j + 2] = z[NF * (j + 1) + 2] - z[NF * j + 2] - 0.5 * h[j] * (g0 + g1);
         } else {
             R[NF * j + 2] = z[NF * j + 3] - p->nu_bar;
         }
-        /* volume-fraction integral: I_0 = 0; I_j − I_{j−1} − ½h(w_j + w_{j−1}), w = ν r/(R̄H) */
+        /* volume-fraction integral: I_0 = 0; I_j − I_{j−1} − ½h_{j−1}(w_j + w_{j−1}), w = ν r/(R̄H) */
         if (j == 0) {
             R[3] = z[3];
         } else {
             const double *pv = q + (size_t)(j - 1) * NODE_K;
             R[NF * j + 3] = z[NF * j + 3] - z[NF * (j - 1) + 3]
-                            - 0.5 * h * p->inv_RH * (nd[N_NU] * r[j] + pv[N_NU] * r[j - 1]);
+                            - 0.5 * h[j - 1] * p->inv_RH * (nd[N_NU] * r[j] + pv[N_NU] * r[j - 1]);
         }
 
         if (!ab) continue;
@@ -289,7 +291,7 @@ static void evaluate(Plan *p, const double *z, double *R, double *ab)
                 AB(row, NF * k + 2) += a ? 1.0 : -1.0;
                 for (int b = 0; b < 3; b++) {
                     double dg = m[N_DP + 1 + b] / m[N_P] - (b == 2 ? g : 0.0);
-                    if (dg != 0.0) AB(row, NF * k + b) -= 0.5 * h * dg;
+                    if (dg != 0.0) AB(row, NF * k + b) -= 0.5 * h[j] * dg;
                 }
             }
         } else {
@@ -300,7 +302,7 @@ static void evaluate(Plan *p, const double *z, double *R, double *ab)
             const double *pv = q + (size_t)(j - 1) * NODE_K;
             const int row = NF * j + 3;
             AB(row, NF * (j - 1) + 3) -= 1.0;
-            const double c = 0.5 * h * p->inv_RH;
+            const double c = 0.5 * h[j - 1] * p->inv_RH;
             AB(row, NF * j + 1) -= c * r[j] * nd[N_NUL];
             AB(row, NF * j + 2) -= c * r[j] * nd[N_NUP];
             AB(row, NF * (j - 1) + 1) -= c * r[j - 1] * pv[N_NUL];
@@ -326,8 +328,8 @@ static int get_buffer(PyObject *obj, Py_buffer *view, int writable, Py_ssize_t i
 
 static PyObject *py_plan(PyObject *self, PyObject *args)
 {
-    PyObject *io, *dobj, *ro, *rfo, *vo;
-    if (!PyArg_ParseTuple(args, "OOOOO", &io, &dobj, &ro, &rfo, &vo)) return NULL;
+    PyObject *io, *dobj, *ro, *rfo, *vo, *ho;
+    if (!PyArg_ParseTuple(args, "OOOOOO", &io, &dobj, &ro, &rfo, &vo, &ho)) return NULL;
     Py_buffer ib, db;
     if (PyObject_GetBuffer(io, &ib, PyBUF_C_CONTIGUOUS) < 0) return NULL;
     if (PyObject_GetBuffer(dobj, &db, PyBUF_C_CONTIGUOUS) < 0) { PyBuffer_Release(&ib); return NULL; }
@@ -335,7 +337,7 @@ static PyObject *py_plan(PyObject *self, PyObject *args)
     const double *dv = (const double *)db.buf;
     const Py_ssize_t ni = ib.len / (Py_ssize_t)sizeof(int), nd = db.len / (Py_ssize_t)sizeof(double);
     Plan *p = NULL;
-    if (ni < 8 || nd < 8 + 4 * NWP) {
+    if (ni < 8 || nd < 7 + 4 * NWP) {
         PyErr_SetString(PyExc_ValueError, "plan: parameter arrays too short");
         goto fail;
     }
@@ -363,31 +365,36 @@ static PyObject *py_plan(PyObject *self, PyObject *args)
         }
         p->pi_coef += EFFECT_PI_COEF[p->eff[e]];
     }
-    p->h = dv[0]; p->nu_bar = dv[1]; p->inv_RH = dv[2]; p->U[0] = dv[3]; p->U[1] = dv[4];
-    for (int k = 0; k < NPAR; k++) p->par[k] = dv[5 + k];
+    p->nu_bar = dv[0]; p->inv_RH = dv[1]; p->U[0] = dv[2]; p->U[1] = dv[3];
+    for (int k = 0; k < NPAR; k++) p->par[k] = dv[4 + k];
     for (int k = 0; k < NWP; k++) {
-        p->wall_par[0][k] = dv[8 + k]; p->wall_par[1][k] = dv[8 + NWP + k];
-        p->side_par[0][k] = dv[8 + 2 * NWP + k]; p->side_par[1][k] = dv[8 + 3 * NWP + k];
+        p->wall_par[0][k] = dv[7 + k]; p->wall_par[1][k] = dv[7 + NWP + k];
+        p->side_par[0][k] = dv[7 + 2 * NWP + k]; p->side_par[1][k] = dv[7 + 3 * NWP + k];
     }
     const int n = p->n;
-    Py_buffer rb, rfb, vb;
+    Py_buffer rb, rfb, vb, hb;
     if (get_buffer(ro, &rb, 0, n + 1, sizeof(double), "r") < 0) goto fail;
     if (get_buffer(rfo, &rfb, 0, n, sizeof(double), "rf") < 0) { PyBuffer_Release(&rb); goto fail; }
     if (get_buffer(vo, &vb, 0, n + 1, sizeof(double), "V") < 0) {
         PyBuffer_Release(&rb); PyBuffer_Release(&rfb); goto fail;
     }
+    if (get_buffer(ho, &hb, 0, n, sizeof(double), "h") < 0) {
+        PyBuffer_Release(&rb); PyBuffer_Release(&rfb); PyBuffer_Release(&vb); goto fail;
+    }
     p->r = (double *)malloc(sizeof(double) * (n + 1));
     p->rf = (double *)malloc(sizeof(double) * n);
     p->V = (double *)malloc(sizeof(double) * (n + 1));
+    p->h = (double *)malloc(sizeof(double) * n);
     p->node = (double *)malloc(sizeof(double) * (size_t)(n + 1) * NODE_K);
     memcpy(p->r, rb.buf, sizeof(double) * (n + 1));
     memcpy(p->rf, rfb.buf, sizeof(double) * n);
     memcpy(p->V, vb.buf, sizeof(double) * (n + 1));
-    PyBuffer_Release(&rb); PyBuffer_Release(&rfb); PyBuffer_Release(&vb);
+    memcpy(p->h, hb.buf, sizeof(double) * n);
+    PyBuffer_Release(&rb); PyBuffer_Release(&rfb); PyBuffer_Release(&vb); PyBuffer_Release(&hb);
     PyBuffer_Release(&ib); PyBuffer_Release(&db);
     return PyCapsule_New(p, "fv1d_plan", plan_free);
 fail:
-    if (p) { free(p->r); free(p->rf); free(p->V); free(p->node); free(p); }
+    if (p) { free(p->r); free(p->rf); free(p->V); free(p->h); free(p->node); free(p); }
     PyBuffer_Release(&ib); PyBuffer_Release(&db);
     return NULL;
 }
@@ -451,7 +458,7 @@ static PyObject *py_budget(PyObject *self, PyObject *args)
                 Pi += 0.5 * tau[k] * tau[k] / p->node[(size_t)j * NODE_K + N_ETA];
                 continue;
             }
-            const double g = p->rf[f] * (z[NF * (f + 1)] / p->r[f + 1] - z[NF * f] / p->r[f]) / p->h;
+            const double g = p->rf[f] * (z[NF * (f + 1)] / p->r[f + 1] - z[NF * f] / p->r[f]) / p->h[f];
             Pi += 0.5 * 0.5 * (p->node[(size_t)f * NODE_K + N_ETA] + p->node[(size_t)(f + 1) * NODE_K + N_ETA]) * g * g;
         }
         double v[NSYM], d[3 * NSYM];
@@ -615,7 +622,7 @@ static PyObject *py_closure(PyObject *self, PyObject *args)
 }
 
 static PyMethodDef methods[] = {
-    {"plan", py_plan, METH_VARARGS, "plan(ints, doubles, r, rf, V): the fixed data of one model on one grid"},
+    {"plan", py_plan, METH_VARARGS, "plan(ints, doubles, r, rf, V, h): the fixed data of one model on one grid"},
     {"evaluate", py_evaluate, METH_VARARGS, "evaluate(plan, z, R, ab or None): residual into R, Jacobian into ab"},
     {"budget", py_budget, METH_VARARGS, "budget(plan, z, out): r Q at the two walls, then each effect's energy integral"},
     {"nodes", py_nodes, METH_VARARGS, "nodes(plan, z, out): T, sqrt T, P and nu at the nodes into out (4 x (n+1))"},
