@@ -71,22 +71,26 @@ def _versions() -> dict:
     return out
 
 
-def extrapolated_summary(fine: dict, coarse: dict, breaks=()) -> dict:
+def extrapolated_summary(fine: dict, coarse: dict, breaks=(), through=None) -> dict:
     """A model's summary of the fine grid with its profiles, fields and wall quantities
     Richardson-extrapolated with those of the grid twice as coarse
     (granulex.solvers.richardson.extrapolate_array, whose interpolated correction stops at
-    the coarse grid's nodes ``breaks`` fitted to kinks; coordinates agree at the common nodes,
-    so they are unchanged); the residual, energy budget, mean loading and effect scalars stay
-    those of the fine grid."""
+    the coarse grid's nodes ``breaks`` fitted to kinks, and which extrapolates the fields of
+    ``through`` ({key: (g, g⁻¹)}, the model's kinked_fields) there through g; coordinates
+    agree at the common nodes, so they are unchanged); the residual, energy budget, mean
+    loading and effect scalars stay those of the fine grid."""
+    through = through or {}
 
-    def ext(f, c):
+    def ext(f, c, key=None):
         if isinstance(f, np.ndarray) and nested(f, c) and np.issubdtype(f.dtype, np.number):
-            return extrapolate_array(np.real(f), np.real(c), breaks=breaks if np.ndim(f) == 1 else ())
+            one_d = np.ndim(f) == 1
+            return extrapolate_array(np.real(f), np.real(c), breaks=breaks if one_d else (),
+                                     through=through.get(key) if one_d else None)
         return f
 
     out = dict(fine)
     for key in ("u", "w", "nu", "P"):
-        out[key] = ext(fine[key], coarse[key])
+        out[key] = ext(fine[key], coarse[key], key)
     out["extra"] = {k: ext(v, coarse["extra"].get(k)) for k, v in fine["extra"].items()}
     out["effects"] = {name: {k: ext(v, coarse.get("effects", {}).get(name, {}).get(k)) for k, v in rep.items()}
                       for name, rep in fine.get("effects", {}).items()}
@@ -153,7 +157,7 @@ class Solution:
             with warnings_module.catch_warnings():  # the coarse grid's validity notes are the fine one's
                 warnings_module.simplefilter("ignore")
                 out = extrapolated_summary(out, refined.coarse[0].profiles(refined.coarse[1]),
-                                           refined.coarse[0].fitted_nodes)
+                                           refined.coarse[0].fitted_nodes, model.kinked_fields())
         nu_all = np.asarray(out["extra"].get("nu_2d", out["nu"])).ravel()
         warnings = []
         j = int(np.argmax(nu_all))

@@ -20,6 +20,7 @@ import numpy as np
 from attrs import define
 
 from ..core.errors import SceneError
+from ..physics.eos import volume_fraction
 
 
 @define(frozen=True)
@@ -201,6 +202,19 @@ class DiscreteModel(abc.ABC):
                  else (lambda nu: nu))
         return [(f"g₀ '{rd.name}' changes form at ν = {value:g}", level(fields["nu"]) - level(value))
                 for value in getattr(rd, "kinks", ())]
+
+    def kinked_fields(self) -> dict:
+        """{field: (g, g⁻¹)} for the nodal fields that have a jump in slope at a kink
+        themselves, g a smooth function of them there (its inverse g⁻¹): an extrapolation at
+        a node on the kink extrapolates g (granulex.solvers.richardson.extrapolate_array).
+        Here ν, through P/(ρ_sT)(ν) of the transport closure, where the radial distribution
+        has kinks."""
+        closures = self.problem.closures
+        rd = closures.get("radial_distribution")
+        if not getattr(rd, "kinks", ()) or "transport" not in closures:
+            return {}
+        return {"nu": (lambda nu: closures["transport"].pressure(nu, rd.G(nu)),
+                       lambda p_over_T: volume_fraction(self.problem, p_over_T))}
 
     def kink_positions(self, fields) -> list[float]:
         """Coordinates of the kinks the nodal ``fields`` cross, for a grid fitted to them;

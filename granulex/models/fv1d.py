@@ -28,7 +28,6 @@ from .planes import ImposedPlanes, check_planes
 
 COLOURS_TIMES_UNKNOWNS = 24_000  # the size of one batched complex-step evaluation of the residual
 MIN_SEGMENT = 0.05  # the shortest segment of a grid fitted to kinks, in uniform intervals
-_FITTED: dict = {}  # (model class, breaks, counts) -> the class fitted to them (FV1DModel.fitted_to)
 
 
 def segment_counts(H: float, positions, intervals: int) -> tuple[tuple, tuple]:
@@ -72,6 +71,13 @@ def fitted_nodes(H: float, n: int, breaks: tuple, counts: tuple):
     x = np.append(edges[segment] + (np.arange(n) - first[segment]) * step[segment], H)
     x.flags.writeable = False
     return x
+
+
+@lru_cache(maxsize=128)  # the classes of the solves under way (a sweep makes new ones for each case)
+def _fitted_class(cls, breaks: tuple, counts: tuple) -> type:
+    """The subclass of ``cls`` fitted to ``breaks`` and ``counts`` (:meth:`FV1DModel.fitted_to`)."""
+    return type(cls.__name__, (cls,), {"fitted_breaks": breaks, "fitted_counts": counts, "__module__": cls.__module__,
+                                       "__qualname__": cls.__qualname__, "__doc__": cls.__doc__})
 
 
 class FV1DModel(DiscreteModel):
@@ -137,12 +143,7 @@ class FV1DModel(DiscreteModel):
         ``counts`` intervals in the segments between them on a grid of sum(counts) intervals
         (and 2^k × counts on the grids 2^k times as fine, so that the grids nest)."""
         cls = cls.__bases__[0] if cls.fitted_breaks else cls  # refitting a fitted class: its parent's
-        key = (cls, tuple(breaks), tuple(counts))
-        if key not in _FITTED:
-            _FITTED[key] = type(cls.__name__, (cls,), {"fitted_breaks": key[1], "fitted_counts": key[2],
-                                                       "__module__": cls.__module__, "__qualname__": cls.__qualname__,
-                                                       "__doc__": cls.__doc__})
-        return _FITTED[key]
+        return _fitted_class(cls, tuple(float(b) for b in breaks), tuple(int(c) for c in counts))
 
     def kink_positions(self, fields) -> list[float]:
         """x (σ) where the nodal ``fields`` (u, w, ν: :meth:`fields`, or an extrapolation of

@@ -91,11 +91,14 @@ def upsample(c, periodic: bool = False):
     return out
 
 
-def extrapolate_array(fine, coarse, order: float = SCHEME_ORDER, breaks=()):
+def extrapolate_array(fine, coarse, order: float = SCHEME_ORDER, breaks=(), through=None):
     """f_h + (f_h − f_2h)/(2^p − 1) at every node of the fine grid: at the common nodes, and with
     the correction (an O(h²) smooth function) interpolated between them (:func:`upsample`) —
     in 1-D, separately on each side of the coarse grid's nodes ``breaks`` (the kinks a grid is
-    fitted to, where the correction is smooth only on each side)."""
+    fitted to, where the correction is smooth only on each side). ``through`` = (g, g⁻¹): at
+    the nodes ``breaks``, a field with a jump in slope there (ν at g₀'s kink) is extrapolated
+    as g⁻¹ of the extrapolation of g(f), g smooth across the kink (P/(ρ_sT)(ν)): its two
+    grids' values may lie on the two branches."""
     fine, coarse = np.asarray(fine, dtype=float), np.asarray(coarse, dtype=float)
     correction = (every_other(fine) - coarse) / (2.0**order - 1.0)
     if not breaks:
@@ -103,7 +106,13 @@ def extrapolate_array(fine, coarse, order: float = SCHEME_ORDER, breaks=()):
     out = upsample(correction)
     index, nodes, weights = _open_stencils(len(correction), tuple(int(b) for b in breaks))
     out[index] = np.sum(weights * correction[nodes], axis=1)
-    return fine + out
+    out = fine + out
+    if through is not None:
+        g, inverse = through
+        at = np.asarray(breaks, dtype=int)
+        smooth_fine, smooth_coarse = g(fine[2 * at]), g(coarse[at])
+        out[2 * at] = inverse(smooth_fine + (smooth_fine - smooth_coarse) / (2.0**order - 1.0))
+    return out
 
 
 @lru_cache(maxsize=256)
@@ -147,7 +156,8 @@ def extrapolate(fine: tuple, coarse: tuple) -> dict:
     """The Richardson-extrapolated fields (u, √T, ν, ...) of the fine solution, at its nodes."""
     (mf, zf), (mc, zc) = fine, coarse
     ff, fc = mf.fields(zf), mc.fields(zc)
-    return {k: extrapolate_array(ff[k], fc[k], breaks=mc.fitted_nodes) for k in ff}
+    through = mf.kinked_fields() if mc.fitted_nodes else {}
+    return {k: extrapolate_array(ff[k], fc[k], breaks=mc.fitted_nodes, through=through.get(k)) for k in ff}
 
 
 def extrapolation_error(finest: tuple, middle: tuple, coarsest: tuple, kinks=(), fitted: bool = False
