@@ -20,7 +20,7 @@ import numpy as np
 from attrs import define
 
 from ..core.errors import SceneError
-from ..physics.eos import volume_fraction
+from .compiled import volume_fraction
 
 
 @define(frozen=True)
@@ -207,8 +207,8 @@ class DiscreteModel(abc.ABC):
         """{field: (g, g⁻¹)} for the nodal fields that have a jump in slope at a kink
         themselves, g a smooth function of them there (its inverse g⁻¹): an extrapolation at
         a node on the kink extrapolates g (granulex.solvers.richardson.extrapolate_array).
-        Here ν, through P/(ρ_sT)(ν) of the transport closure, where the radial distribution
-        has kinks."""
+        Here ν, through P/(ρ_sT)(ν) of the transport closure (and the equation of state
+        inverted, in C where compiled), where the radial distribution has kinks."""
         closures = self.problem.closures
         rd = closures.get("radial_distribution")
         if not getattr(rd, "kinks", ()) or "transport" not in closures:

@@ -25,6 +25,11 @@ from .richardson import extrapolation_error, richardson
 
 MAX_INTERVALS = 16384  # the finest grid solve_refined tries
 SEQUENCE_FROM = 32  # an extrapolated solve starts on a grid of 32-63 intervals (or n/4 when coarser)
+#: the fewest intervals on the coarsest grid of an extrapolated family for which it is fitted
+#: to its kinks: fitting costs two or three more solves, and on coarser grids the error is
+#: still dominated by the smooth terms (measured: docs/numerics.md, "Grids with a node on each
+#: kink"), so a uniform family is cheaper for the same error there
+FIT_FROM = 64
 MAX_REFITS = 2  # solves of an extrapolated family again on grids refitted to its kinks (one suffices, measured)
 #: a fitted node closer to its kink than KINK_TOLERANCE × H/n², i.e. than a fraction of h²/H,
 #: stays put (the offset δ leaves an error term ∝ δh in the extrapolation, which stays below
@@ -168,9 +173,10 @@ def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rt
     finest, whose error the third estimates (granulex.solvers.richardson). With ``rtol``,
     double the grid until the estimate meets it (at most MAX_INTERVALS).
 
-    An extrapolated solution whose model has non-uniform grids is solved on grids with a node
-    on each kink it crosses (:func:`fit_kinks`), so that every grid of the family sees each
-    kink at the same place and the error expansion is smooth in h again."""
+    An extrapolated solution whose model has non-uniform grids, on a family whose coarsest
+    grid has FIT_FROM intervals or more, is solved on grids with a node on each kink it
+    crosses (:func:`fit_kinks`), so that every grid of the family sees each kink at the same
+    place and the error expansion is smooth in h again."""
     levels = 3 if extrapolate else 2
     factor = 2 ** (levels - 1)
     if any(g % factor for g in grid) or any(g // factor < 2 for g in grid):
@@ -189,7 +195,8 @@ def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rt
         first = solve_problem(problem, tuple(2 * g for g in first[0].grid), tol, max_iter,
                               guess=(first[1], first[0]), model_cls=model_cls)
         iterations += len(first[2]) - 1
-    if extrapolate:  # a node on each kink the solution so far crosses, on the coarsest grid of the family
+    fit = extrapolate and min(coarsest) >= FIT_FROM
+    if fit:  # a node on each kink the solution so far crosses, on the coarsest grid of the family
         model_cls = first[0].fitted_model(first[0].kink_positions(first[0].fields(first[1])),
                                           int(np.prod(coarsest))) or model_cls
     if first[0].grid != coarsest or type(first[0]) is not model_cls:
@@ -200,7 +207,7 @@ def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rt
         chain.append(solve_problem(problem, tuple(g // 2**k for g in grid), tol, max_iter,
                                    guess=(chain[-1][1], chain[-1][0]), model_cls=model_cls))
         iterations += len(chain[-1][2]) - 1
-    if extrapolate:  # the kinks located on the extrapolation of the two coarser grids: cheap to refit there
+    if fit:  # the kinks located on the extrapolation of the two coarser grids: cheap to refit there
         chain, positions, more = refit_family(problem, chain, grid, tol, max_iter, refits=1)
         iterations += more
         model_cls = type(chain[-1][0])
@@ -210,8 +217,10 @@ def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rt
         iterations += len(fine[2]) - 1
         kinks = ()
         if extrapolate:
-            chain, positions, more = refit_family(problem, chain[-3:], grid, tol, max_iter)
-            iterations += more
+            positions = ()
+            if min(grid) // 4 >= FIT_FROM:  # (rtol may have refined the grid past FIT_FROM)
+                chain, positions, more = refit_family(problem, chain[-3:], grid, tol, max_iter)
+                iterations += more
             fine = chain[-1]
             model_cls = type(fine[0])
             kinks = tuple(fine[0].kinks(fine[1]))

@@ -7,7 +7,7 @@ import pytest
 import granulex
 from granulex.core.errors import OptionError
 from granulex.io.convert import problem_from_scene
-from granulex.solvers.driver import model_class, solve_problem, solve_refined
+from granulex.solvers.driver import FIT_FROM, model_class, solve_problem, solve_refined
 from granulex.solvers.richardson import profile_at
 from tests.conftest import assert_scene_error, example_dict, scene_from
 
@@ -58,7 +58,7 @@ def test_the_extrapolated_error_estimate_bounds_the_true_error_where_smooth(refe
 
 def test_a_kink_is_named_and_its_estimate_stays_on_the_safe_side(references):
     """The Fig. 3.2 channel crosses the saturation of the side walls' friction flux (2.89) at
-    two places 0.002 H apart: on grids too coarse to put a node on each (n = 32, 64: the
+    two places 0.002 H apart: on the uniform grids of a family coarser than FIT_FROM (the
     error is erratic in n) the estimate is the undivided difference of two extrapolations;
     on finer ones each kink has its node and the estimate is divided again."""
     pb = references["rectilinear_fig3_2"][0]
@@ -66,7 +66,7 @@ def test_a_kink_is_named_and_its_estimate_stays_on_the_safe_side(references):
         sol = granulex.solve(pb, n=n, extrapolate=True)
         assert any("friction flux saturates (2.89)" in k for k in sol.provenance["kinks"])
         fitted = len(sol.provenance["nodes_at_kinks_x_over_H"]) == 2
-        assert fitted == (n >= 128), (n, sol.provenance["nodes_at_kinks_x_over_H"])
+        assert fitted == (n // 4 >= FIT_FROM), (n, sol.provenance["nodes_at_kinks_x_over_H"])
         assert ("node on each kink" in sol.error_estimate_method) == fitted
         assert ("undivided" in sol.error_estimate_method) == (not fitted)
         assert true_error(sol, references["rectilinear_fig3_2"]) <= sol.error
@@ -81,14 +81,14 @@ def test_rtol_with_extrapolation_meets_the_request(references):
 
 
 def test_extrapolated_outputs_keep_the_fine_grid_budget_and_extrapolate_the_walls():
-    """On the grids the extrapolation solved (the channel's: a node on one of its kinks at
-    n = 64), the budget is the fine grid's and the wall quantities are extrapolated."""
+    """On the grids the extrapolation solved (the channel's at n = 256: a node on each of its
+    kinks), the budget is the fine grid's and the wall quantities are extrapolated."""
     pb = problem_from_scene(granulex.load_scene("rectilinear_fig3_2"))
-    ext = granulex.solve(pb, n=64, extrapolate=True)
-    used = type(solve_refined(pb, model_class("fully_developed_1d"), (64,), 1e-10, 60, None, extrapolate=True).model)
-    assert used.fitted_breaks and ext.provenance["nodes_at_kinks_x_over_H"] == pytest.approx(
+    ext = granulex.solve(pb, n=256, extrapolate=True)
+    used = type(solve_refined(pb, model_class("fully_developed_1d"), (256,), 1e-10, 60, None, extrapolate=True).model)
+    assert len(used.fitted_breaks) == 2 and ext.provenance["nodes_at_kinks_x_over_H"] == pytest.approx(
         [x / pb.H for x in used.fitted_breaks], abs=1e-15)
-    (fine, zf), (coarse, zc) = (solve_problem(pb, n, model_cls=used)[:2] for n in (64, 32))
+    (fine, zf), (coarse, zc) = (solve_problem(pb, n, model_cls=used)[:2] for n in (256, 128))
     plain, coarse_plain = fine.summarise(zf), coarse.summarise(zc)
     assert ext.budget_closure < 1e-10 and ext.energy_budget == pytest.approx(plain["budget"], rel=1e-9)
     for a, b, e in zip(plain["walls"], coarse_plain["walls"], ext.walls):

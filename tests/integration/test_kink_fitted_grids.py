@@ -1,18 +1,19 @@
-"""Extrapolated solutions on grids with a node on each kink (granulex.solvers.driver.fit_kinks):
-the order of the extrapolation restored across the Torquato g₀ kink and the side walls'
-switches, an error estimate that still bounds the true error, nodes that sit on the kinks,
-default solutions and the other models left on their uniform grids."""
+"""Extrapolated solutions on grids with a node on each kink (granulex.solvers.driver.fit_kinks,
+for families whose coarsest grid has FIT_FROM intervals or more): the order of the
+extrapolation restored across the Torquato g₀ kink and the side walls' switches, an error
+estimate that still bounds the true error, nodes that sit on the kinks, default solutions,
+coarser families and the other models left on their uniform grids."""
 
 import numpy as np
 import pytest
 
 import granulex
 from granulex.io.convert import problem_from_scene
-from granulex.solvers.driver import KINK_TOLERANCE, model_class
+from granulex.solvers.driver import FIT_FROM, KINK_TOLERANCE, model_class
 from granulex.solvers.richardson import profile_at
 
 SCENES = ("couette_fig3_5", "rectilinear_fig3_2")  # g₀ and four side-wall switches; two saturations 0.002 H apart
-NS = (96, 192, 384, 768)
+NS = (256, 512, 1024, 2048)
 
 
 def _profiles(sol):
@@ -25,12 +26,12 @@ def _on_kinks(sol):
 
 @pytest.fixture(scope="module")
 def references():
-    """Extrapolated on n = 3072 with Newton to near round-off (estimated error ~1e-12)."""
+    """Extrapolated on n = 8192 with Newton to near round-off (estimated error ~1e-12)."""
     out = {}
     for name in SCENES:
         pb = problem_from_scene(granulex.load_scene(name))
-        sol = granulex.solve(pb, n=3072, extrapolate=True, tol=5e-12)
-        assert sol.error < 1e-10
+        sol = granulex.solve(pb, n=8192, extrapolate=True, tol=5e-12)
+        assert sol.error < 1e-11
         out[name] = (pb, sol)
     return out
 
@@ -43,9 +44,8 @@ def true_error(sol, ref) -> float:
 
 @pytest.mark.parametrize("name", SCENES)
 def test_the_extrapolated_order_is_restored_across_the_kinks(references, name):
-    """Measured 3.2 for both (the same extrapolation with the kinks between nodes: 2.3 for
-    the annulus, 1.7 for the channel), and the errors are 4-40× smaller than the second-order
-    scheme's estimate would suggest of an unfitted extrapolation."""
+    """Measured 3.0 (annulus) and 3.4 (channel) over n = 256-2048; the same extrapolation with
+    the kinks between the nodes of uniform grids: 2.2 and 1.1, its errors 3-160× larger."""
     pb, ref = references[name]
     errors = []
     for n in NS:
@@ -54,16 +54,25 @@ def test_the_extrapolated_order_is_restored_across_the_kinks(references, name):
         errors.append(true_error(sol, ref))
     order = -np.polyfit(np.log(NS), np.log(errors), 1)[0]
     assert order >= 2.7, (order, errors)
-    assert errors[-1] < 2e-9, errors  # 1e-8 is reached on n = 768 at the latest (measured 2e-10 and 7.5e-10)
+    assert errors[0] < 1e-7 and errors[1] < 1e-8, errors  # measured 5.9e-9, 2.8e-8 on n = 256; 1.3e-9, 3.3e-9 on 512
 
 
 @pytest.mark.parametrize("name", SCENES)
 def test_the_error_estimate_bounds_the_true_error(references, name):
     pb, ref = references[name]
-    for n in (64, 96, 128, 192, 256, 512):
+    for n in (256, 384, 512, 768, 1024):
         sol = granulex.solve(pb, n=n, extrapolate=True)
         true = true_error(sol, ref)
-        assert true <= sol.error, (n, true, sol.error, sol.error_estimate_method)
+        assert "node on each kink" in sol.error_estimate_method
+        assert true <= sol.error <= 10 * true, (n, true, sol.error, sol.error_estimate_method)
+
+
+def test_a_family_coarser_than_fit_from_stays_uniform():
+    """Below FIT_FROM intervals on its coarsest grid the family is uniform, its estimate the
+    undivided difference where it crosses a kink."""
+    sol = granulex.solve("couette_fig3_5", n=4 * FIT_FROM - 4, extrapolate=True)
+    assert sol.provenance["kinks"] and sol.provenance["nodes_at_kinks_x_over_H"] == []
+    assert np.ptp(np.diff(sol.y_over_H)) < 1e-14 and "undivided" in sol.error_estimate_method
 
 
 def test_the_nodes_sit_on_the_kinks_of_the_solution(references):
