@@ -71,28 +71,37 @@ def resolve(group: str, name: str, *, field: str = "name", base: type | None = N
     """The class registered as ``name`` in ``group``; ``base`` restricts it to one family."""
     _load_entry_points(group)
     table = _registered[group]
-    candidates = {k: v for k, v in table.items() if base is None or _is_family(v, base)}
-    if name not in candidates:
-        suggestions = difflib.get_close_matches(str(name), list(candidates), n=3, cutoff=0.5)
-        kind = base.__name__ if base is not None else group.split(".")[1]
-        elsewhere = None
-        if name in table:  # registered, but of another family: say which slot it fills
-            family = getattr(resolve(group, name), "family", "")
-            elsewhere = f"a {family} closure: its slot is closures.{family}" if family else None
-        raise UnknownNameError(field, name, kind, candidates, suggestions, elsewhere)
-    obj = candidates[name]
+    if name in table:  # the common case: no family to search, no suggestion to make
+        try:
+            obj = _loaded(table, name)
+        except Exception:
+            if base is None:
+                raise
+        else:
+            if base is None or (isinstance(obj, type) and issubclass(obj, base)):
+                return obj
+    candidates = [k for k in table if base is None or _is_family(table, k, base)]
+    suggestions = difflib.get_close_matches(str(name), candidates, n=3, cutoff=0.5)
+    kind = base.__name__ if base is not None else group.split(".")[1]
+    elsewhere = None
+    if name in table:  # registered, but of another family: say which slot it fills
+        family = getattr(resolve(group, name), "family", "")
+        elsewhere = f"a {family} closure: its slot is closures.{family}" if family else None
+    raise UnknownNameError(field, name, kind, candidates, suggestions, elsewhere)
+
+
+def _loaded(table: dict, key: str):
+    """The class registered as ``key``, its entry point loaded (once: the class replaces it)."""
+    obj = table[key]
     if not isinstance(obj, type):  # an entry point not loaded yet
         obj = obj.load()
-        table[name] = obj
+        table[key] = obj
     return obj
 
 
-def _is_family(obj, base: type) -> bool:
-    if isinstance(obj, type):
-        return issubclass(obj, base)
-    # an entry point: loading it is needed to know its family
-    try:
-        cls = obj.load()
+def _is_family(table: dict, key: str, base: type) -> bool:
+    try:  # loading an entry point is needed to know its family
+        cls = _loaded(table, key)
     except Exception:
         return False
     return isinstance(cls, type) and issubclass(cls, base)
