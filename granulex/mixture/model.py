@@ -56,7 +56,7 @@ from ..core import registry
 from ..core.errors import ConvergenceError
 from ..models.base import ContinuationParameter, DirectStart
 from ..models.fv1d import FV1DModel
-from ..models.fv_ops import cubic_interpolation, nodal_shear_production
+from ..models.fv_ops import nodal_shear_production
 from ..models.planes import wall_ratios
 from ..physics.boundaries import ImposedPlane
 from ..physics.state import FlowState1D
@@ -387,15 +387,11 @@ class BinaryMixture1D(FV1DModel):
                 break
         return unknowns(shape + c)[0]
 
-    def interpolate(self, z_coarse, coarse):
-        """Prolong a solution from another grid by cubic interpolation of the unknowns (fewer
-        Newton iterations on the finer grids of a Richardson estimate than linear
-        interpolation); linear where the cubic would leave 0 < ν < ν_c."""
-        fields = [cubic_interpolation(self.x, coarse.x, f) for f in coarse.unpack(z_coarse)]
+    def admissible(self, z) -> bool:
+        """A prolonged guess must keep 0 < ν < ν_c (the cubic may overshoot near packing)."""
+        fields = self.unpack(z)
         nu = np.exp(fields[FIELDS.index("ln_nu_A")]) + np.exp(fields[FIELDS.index("ln_nu_B")])
-        if not np.all(np.isfinite(nu) & (nu < NU_C)):
-            return super().interpolate(z_coarse, coarse)
-        return self.pack(*fields)
+        return bool(np.all(np.isfinite(nu) & (nu < NU_C)))
 
     def continuation_parameters(self):
         """The homotopy s: 0 → 1 that switches the composition gradient and the transverse load

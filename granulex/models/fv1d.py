@@ -23,6 +23,7 @@ import numpy as np
 from ..core.numerics import COMPLEX_STEP
 from .base import DiscreteModel, sign_changes
 from .compiled import band_solver
+from .fv_ops import cubic_interpolation
 from .planes import ImposedPlanes, check_planes
 
 
@@ -265,9 +266,19 @@ class FV1DModel(DiscreteModel):
         return out.reshape(out.shape[:-2] + (-1,))
 
     def interpolate(self, z_coarse, coarse):
-        """Prolong a solution from another grid (linear in x), for warm starts."""
-        fields = coarse.unpack(z_coarse)
+        """Prolong a solution from another grid, for warm starts: cubic in x (a Newton iteration
+        or two fewer on the finer grids of a Richardson family than linear interpolation),
+        linear where the cubic is not an admissible state (:meth:`admissible`)."""
+        fields = np.array(coarse.unpack(z_coarse))
+        cubic = self.pack(*cubic_interpolation(self.x, coarse.x, fields))
+        if self.admissible(cubic):
+            return cubic
         return self.pack(*(np.interp(self.x, coarse.x, f) for f in fields))
+
+    def admissible(self, z) -> bool:
+        """Whether ``z`` is a state the residual can be evaluated at (a prolonged guess must be):
+        every state with finite unknowns here, whose temperature and pressure are logarithms."""
+        return bool(np.all(np.isfinite(z)))
 
     # ------------------------------------------------------------------ balances
     def side_wall_contact(self, s, wall):

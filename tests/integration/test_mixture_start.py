@@ -125,5 +125,5 @@ def test_the_finer_grid_starts_closer_to_its_solution_than_after_linear_interpol
     coarse, z_coarse, _, _ = solve_problem(problem, 16, model_cls=BinaryMixture1D)
     fine = BinaryMixture1D(problem, 32)
     cubic = fine.interpolate(z_coarse, coarse)
-    linear = super(BinaryMixture1D, fine).interpolate(z_coarse, coarse)
+    linear = fine.pack(*(np.interp(fine.x, coarse.x, f) for f in coarse.unpack(z_coarse)))
     assert np.max(np.abs(fine.residual(cubic))) < 0.1 * np.max(np.abs(fine.residual(linear)))
