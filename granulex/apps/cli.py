@@ -136,9 +136,11 @@ def _sweep(args) -> int:
 
     run = dict(executor=args.executor, workers=args.workers, scheduler=args.scheduler)
     if args.resume is not None:
-        if args.scene is not None or args.set or args.paired or args.points is not None or args.out is not None:
+        if (args.scene is not None or args.set or args.paired or args.points is not None or args.out is not None
+                or args.warm_start is not None):
             raise OptionError("--resume", args.resume, "a checkpoint directory alone (the scene, --set, --paired, "
-                                                       "--points and --out are the checkpoint's own)")
+                                                       "--points, --[no-]warm-start and --out are the checkpoint's "
+                                                       "own)")
         out = output_directory("--resume", args.resume, create=False)
         result = resume(out, **run)
     else:
@@ -157,7 +159,8 @@ def _sweep(args) -> int:
             raise OptionError("--out", str(out), f"a directory without a sweep checkpoint (it holds one: finish it "
                                                  f"with 'granulex sweep --resume {out}', or choose another --out)")
         solve_options = {"n": _points(args)} if args.points is not None else {}
-        result = sweep(args.scene, changes, paired=args.paired, checkpoint=out, **run, **solve_options)
+        result = sweep(args.scene, changes, paired=args.paired, checkpoint=out, warm_start=bool(args.warm_start),
+                       **run, **solve_options)
     table = result.write(out)
     for c in result.cases:
         inputs = ", ".join(f"{k} = {v}" for k, v in c.parameters.items())
@@ -188,7 +191,7 @@ def _design(args) -> int:
                                              "--resume, or choose another --out)")
     controls = read_controls(args.controls, EXPERIMENTS[args.experiment]) if args.controls else None
     matrix = run_matrix(args.experiment, controls, out=out, executor=args.executor, workers=args.workers,
-                        scheduler=args.scheduler)
+                        scheduler=args.scheduler, warm_start=bool(args.warm_start))
     paths = matrix.write(out)
     print(f"{args.experiment}: {len(matrix.rows) - len(matrix.failed)} of {len(matrix.rows)} rows solved; wrote "
           f"{', '.join(str(p) for p in paths)}")
@@ -233,7 +236,8 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _executor_options(parser) -> None:
-    """--executor, --workers, --scheduler: how the cases of a sweep run (granulex.apps.sweep)."""
+    """--executor, --workers, --scheduler, --no-warm-start: how the cases of a sweep run
+    (granulex.apps.sweep)."""
     parser.add_argument("--executor", default="processes",
                         help="where the cases run: serial (in this process), processes (a local process pool, the "
                              "default, one worker per core) or dask (a Dask cluster: pip install \"granulex[dask]\")")
@@ -241,6 +245,10 @@ def _executor_options(parser) -> None:
     parser.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                         help="a running Dask scheduler to submit the cases to (implies --executor dask; without it "
                              "--executor dask starts a LocalCluster)")
+    parser.add_argument("--warm-start", action=argparse.BooleanOptionalAction,
+                        help="start each case from its neighbour's solution when Newton converges from it in a few "
+                             "iterations (default: --no-warm-start, every case from the default first guess; a warm "
+                             "start may continue another branch than a fresh solve finds)")
 
 
 def _package_version() -> str:

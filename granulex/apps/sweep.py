@@ -23,6 +23,19 @@ With ``checkpoint=DIR`` every finished case is saved there as it finishes
 the finished cases and computes only the missing ones, so an interrupted or killed sweep
 loses no finished case. Crashed cases are not saved: a resumed sweep tries them again.
 Checkpoints are Python pickles: resume only directories granulex wrote.
+
+Warm starts (``warm_start=True``, ``--warm-start``; off by default): a case starts from the
+solution of its neighbour in the sweep — the earlier case that differs from it in the fewest
+swept values, the latest of those — or, when that one did not solve, from its own neighbour's,
+and so on up. :func:`granulex.solve` accepts the start only if Newton converges from it within
+a few iterations to a state that passes every check of a solve; otherwise the case is solved
+from the default first guess. Each solution's ``provenance["start"]`` (the ``start`` column of
+sweep.csv) says which. The neighbour is fixed by the sweep's values, not by which case finished
+first: a case waits for its neighbour, so every executor, worker count and resumed checkpoint
+gives the same starts and the same numbers. Off by default because a warm start follows the
+branch of its neighbour where the fresh solve may find another: in the Appendix E matrix E.1
+nine of 60 rows (ν̄ = 0.3-0.4, St ≥ 300) continue the loose branch of ν̄ = 0.2 where the
+default first guess finds a nearly jammed one (docs/scenes.md, "Warm starts").
 """
 
 from __future__ import annotations
@@ -37,7 +50,7 @@ import os
 import pickle
 import traceback
 import warnings
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
@@ -81,7 +94,8 @@ class Case:
                "message": "" if self.error is None else str(self.error), "warnings": "; ".join(self.warnings)}
         sol = self.solution
         if sol is not None:
-            row.update(residual=sol.residual, error_estimate=sol.error, nu_bar=sol.nu_bar,
+            row.update(start=sol.provenance.get("start", "fresh"), residual=sol.residual, error_estimate=sol.error,
+                       nu_bar=sol.nu_bar,
                        u_over_U_min=float(np.min(sol.u_over_U)), u_over_U_max=float(np.max(sol.u_over_U)),
                        sqrtT_over_U_min=float(np.min(sol.sqrtT_over_U)),
                        sqrtT_over_U_max=float(np.max(sol.sqrtT_over_U)),
@@ -187,7 +201,7 @@ class SweepInterrupted(KeyboardInterrupt):
 
 
 def sweep(scene, changes: dict, paired: bool = False, *, executor: str = "processes", workers: int | None = None,
-          scheduler: str | None = None, checkpoint=None, **solve_kwargs) -> SweepResult:
+          scheduler: str | None = None, checkpoint=None, warm_start: bool = False, **solve_kwargs) -> SweepResult:
     """Solve ``scene`` (a bundled example name, a scene file, or a scene table) for every
     combination of the values in ``changes`` ({dotted key: [values]}); ``paired`` takes the
     k-th value of every key together instead of all combinations.
@@ -195,7 +209,9 @@ def sweep(scene, changes: dict, paired: bool = False, *, executor: str = "proces
     ``executor`` "serial", "processes" (default) or "dask"; ``workers`` the number of
     processes (default: one per core, at most one per case) or of LocalCluster workers;
     ``scheduler`` the address of a running Dask scheduler ("tcp://HOST:PORT", implies
-    "dask"); ``checkpoint`` a directory that keeps every finished case (see the module notes).
+    "dask"); ``checkpoint`` a directory that keeps every finished case (see the module notes);
+    ``warm_start`` True starts each case from its neighbour's solution (see the module notes;
+    default False: every case from the default first guess, as :func:`granulex.solve` alone).
     ``solve_kwargs`` go to :func:`granulex.solve` (e.g. n, rtol)."""
     if isinstance(scene, dict):
         table, source = scene, "table"
@@ -204,35 +220,39 @@ def sweep(scene, changes: dict, paired: bool = False, *, executor: str = "proces
                                                 "cannot be varied key by key)")
     else:
         table, source = scene_table(scene)
-    return _sweep(table, source, changes, paired, executor, workers, scheduler, checkpoint, solve_kwargs)
+    return _sweep(table, source, changes, paired, executor, workers, scheduler, checkpoint, warm_start, solve_kwargs)
 
 
 def resume(directory, *, executor: str = "processes", workers: int | None = None,
            scheduler: str | None = None) -> SweepResult:
     """Finish the sweep checkpointed in ``directory``: its finished cases are loaded, only the
-    missing ones are computed."""
+    missing ones are computed, with the warm-start setting the sweep was started with."""
     path = Path(directory) / DEFINITION
     if not path.is_file():
         raise OptionError("checkpoint", str(directory), f"a directory holding a sweep checkpoint ({DEFINITION})")
     saved = json.loads(path.read_text())["sweep"]
     return _sweep(saved["table"], saved["source"], saved["changes"], saved["paired"], executor, workers, scheduler,
-                  directory, saved["solve"])
+                  directory, saved.get("warm_start", False), saved["solve"])  # older checkpoints: fresh starts
 
 
-def _sweep(table, source, changes, paired, executor, workers, scheduler, checkpoint, solve_kwargs) -> SweepResult:
+def _sweep(table, source, changes, paired, executor, workers, scheduler, checkpoint, warm_start,
+           solve_kwargs) -> SweepResult:
     keys, combos = _combinations(changes, paired)
+    if not isinstance(warm_start, bool):
+        raise OptionError("warm_start", warm_start, "True or False (start each case from its neighbour's solution)")
     executor = "dask" if scheduler is not None and executor == "processes" else executor
     store = _Checkpoint(checkpoint, dict(source=source, table=table, changes=changes, paired=paired,
-                                         solve=solve_kwargs)) if checkpoint is not None else None
+                                         warm_start=warm_start, solve=solve_kwargs)) if checkpoint is not None else None
     cases = store.finished(len(combos)) if store else {}
     pending = [(k, dict(zip(keys, combo))) for k, combo in enumerate(combos) if k not in cases]
     run = _executor(executor, workers, scheduler, len(pending))
     if cases:
         note(f"resuming {checkpoint}: {len(cases)} of {len(combos)} cases finished, {len(pending)} to compute")
     solve_case = functools.partial(_solve_case, table, source, solve_kwargs)
+    starts = _Starts(neighbours(combos) if warm_start else [None] * len(combos), cases)
     with Progress(len(combos), "sweep", done=len(cases)) as progress:
         try:
-            for case in run(solve_case, pending):
+            for case in run(solve_case, pending, starts):
                 cases[case.index] = case
                 if store:
                     store.save(case)
@@ -263,18 +283,55 @@ def _combinations(changes, paired):
     return keys, list(zip(*values))
 
 
+def neighbours(combos: list) -> list:
+    """For each case, the earlier case it warm-starts from (None for the first): the one whose
+    swept values differ from its own in the fewest keys, the latest of those. Along one key
+    that is the previous value; in a grid, the previous value of the fastest key that changed."""
+    out = [None]
+    for k in range(1, len(combos)):
+        out.append(min(range(k), key=lambda j: (sum(a != b for a, b in zip(combos[j], combos[k])), k - j)))
+    return out
+
+
+class _Starts:
+    """Which finished case's solution each case starts from: its neighour's, or when that did
+    not solve, its neighbour's start, and so on (None: the default first guess). ``cases``
+    are the finished cases by index, filled in as they finish."""
+
+    def __init__(self, neighbour: list, cases: dict):
+        self.neighbour, self.cases = neighbour, cases
+
+    def _origin(self, index):
+        """(ready, the solution to start from): not ready while a case on the way is unfinished."""
+        j = self.neighbour[index]
+        while j is not None:
+            if j not in self.cases:
+                return False, None
+            if self.cases[j].solution is not None:
+                return True, self.cases[j].solution
+            j = self.neighbour[j]
+        return True, None
+
+    def ready(self, index) -> bool:
+        return self._origin(index)[0]
+
+    def initial(self, index):
+        return self._origin(index)[1]
+
+
 def _inputs(parameters: dict) -> str:
     return ", ".join(f"{key} = {value}" for key, value in parameters.items())
 
 
-def _solve_case(table, source, solve_kwargs, index, parameters) -> Case:
+def _solve_case(table, source, solve_kwargs, index, parameters, initial=None) -> Case:
     """One case, wherever it runs: every way it can end is a Case, with the warnings it raised
-    (kept in the case rather than printed by whichever process ran it)."""
+    (kept in the case rather than printed by whichever process ran it); ``initial`` the
+    neighbour's solution to warm-start from (or None)."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", UserWarning)  # ClosureValidityWarning among them, once per case
         try:
             built = Scene.from_dict(with_changes(table, parameters), source=f"{source} case {index}")
-            sol = solve(built, **solve_kwargs)
+            sol = solve(built, initial=initial, **solve_kwargs)
         except GranulexError as err:  # bad input, no convergence: a result of the case
             return Case(index, parameters, error=err, warnings=_messages(caught))
         except Exception as err:  # a bug shows in this case's row; the other cases go on
@@ -294,7 +351,8 @@ def _crash(err: BaseException, how: str) -> CaseCrash:
 # ------------------------------------------------------------------ executors
 def _executor(name, workers, scheduler, n_pending):
     """The function running the pending cases with the named executor, checked now (before
-    any case runs): ``run(solve_case, pending)`` yields each Case as it finishes."""
+    any case runs): ``run(solve_case, pending, starts)`` yields each Case as it finishes,
+    submitting a case once the case it starts from has finished (see :class:`_Starts`)."""
     if name not in EXECUTORS:
         raise OptionError("executor", name, f"one of {', '.join(EXECUTORS)}{suggestion(name, EXECUTORS)}")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer))
@@ -320,46 +378,70 @@ def _cores() -> int:
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
-def _run_serial(solve_case, pending):
-    for index, parameters in pending:
-        yield solve_case(index, parameters)
+def _run_serial(solve_case, pending, starts):
+    for index, parameters in pending:  # in order: a case's neighbour is an earlier one
+        yield solve_case(index, parameters, starts.initial(index))
 
 
-def _run_processes(workers, solve_case, pending):
+def _ready(waiting: list, starts) -> list:
+    """The waiting cases whose start is known, taken off ``waiting``."""
+    ready = [args for args in waiting if starts.ready(args[0])]
+    waiting[:] = [args for args in waiting if args not in ready]
+    return ready
+
+
+def _run_processes(workers, solve_case, pending, starts):
     """The cases on a pool of ``workers`` processes. A worker that dies (killed, out of memory)
-    breaks the pool and loses the cases it was running and queuing; those are run again, each
-    alone in a process of its own, so that only a case that itself kills its process is a crash."""
+    breaks the pool and loses the cases it was running and queuing; those are run again, in
+    order, each alone in a process of its own, so that only a case that itself kills its
+    process is a crash."""
     lost = []
-    for case, args in _pooled(workers, solve_case, pending):
+    for case, args in _pooled(workers, solve_case, pending, starts):
         if case is None:
             lost.append(args)
         else:
             yield case
-    for index, parameters in lost:
-        for case, _ in _pooled(1, solve_case, [(index, parameters)]):
+    for index, parameters in sorted(lost, key=lambda args: args[0]):
+        for case, _ in _pooled(1, solve_case, [(index, parameters)], starts):
             yield case or Case(index, parameters, error=CaseCrash("the process solving the case died"))
 
 
-def _pooled(workers, solve_case, pending):
-    """(Case, args) as each finishes on a fresh pool, (None, args) for a case its broken pool lost."""
+def _pooled(workers, solve_case, pending, starts):
+    """(Case, args) as each finishes on a fresh pool, (None, args) for a case its broken pool
+    lost or never started."""
     # fork, where there is one, so that workers see what this session registered at run time
     methods = multiprocessing.get_all_start_methods()
     pool = ProcessPoolExecutor(max_workers=workers,
                                mp_context=multiprocessing.get_context("fork" if "fork" in methods else None))
+    waiting, futures, broken = list(pending), {}, False
     try:
-        futures = {pool.submit(solve_case, *args): args for args in pending}
-        for future in as_completed(futures):
-            try:
-                yield future.result(), futures[future]
-            except BrokenProcessPool:
-                yield None, futures[future]
-            except Exception as err:  # the case's result could not come back (e.g. it does not pickle)
-                yield Case(*futures[future], error=_crash(err, "was lost:")), futures[future]
+        while futures or (waiting and not broken):
+            if not broken:
+                for args in _ready(waiting, starts):
+                    try:
+                        futures[pool.submit(solve_case, *args, starts.initial(args[0]))] = args
+                    except BrokenProcessPool:
+                        broken = True
+                        waiting.append(args)
+            if not futures:
+                break
+            done, _ = wait(futures, return_when=FIRST_COMPLETED)
+            for future in sorted(done, key=lambda f: futures[f][0]):
+                args = futures.pop(future)
+                try:
+                    yield future.result(), args
+                except BrokenProcessPool:
+                    broken = True
+                    yield None, args
+                except Exception as err:  # the case's result could not come back (e.g. it does not pickle)
+                    yield Case(*args, error=_crash(err, "was lost:")), args
+        for args in waiting:
+            yield None, args
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
 
 
-def _run_dask(distributed, scheduler, workers, solve_case, pending):
+def _run_dask(distributed, scheduler, workers, solve_case, pending, starts):
     if scheduler is None:
         cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                            dashboard_address=None, silence_logs=logging.ERROR)
@@ -370,13 +452,22 @@ def _run_dask(distributed, scheduler, workers, solve_case, pending):
     except OSError as err:
         raise OptionError("scheduler", scheduler, f"the address of a running Dask scheduler ({err})") from None
     try:
-        futures = {client.submit(solve_case, index, parameters, pure=False): (index, parameters)
-                   for index, parameters in pending}
-        for future in distributed.as_completed(futures):  # Dask itself reruns the cases of a worker that died
+        waiting, futures = list(pending), {}
+        finished = distributed.as_completed()
+
+        def submit_ready():
+            for args in _ready(waiting, starts):
+                future = client.submit(solve_case, *args, starts.initial(args[0]), pure=False)
+                futures[future] = args
+                finished.add(future)
+
+        submit_ready()
+        for future in finished:  # Dask itself reruns the cases of a worker that died
             try:
                 yield future.result()
             except Exception as err:  # KilledWorker: the case killed every worker it was given to
                 yield Case(*futures[future], error=_crash(err, "was lost:"))
+            submit_ready()  # the caller has recorded the case: the cases starting from it are ready
     finally:
         client.close()
         if cluster is not None:

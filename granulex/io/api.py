@@ -22,7 +22,7 @@ def positive_tolerance(field: str, value) -> float:
 
 def solve(scene_or_problem, n: int | None = None, rtol: float | None = None, tol: float | None = None,
           model: str | None = None, grid: tuple | None = None, continuation: str | None = None,
-          extrapolate: bool | None = None):
+          extrapolate: bool | None = None, initial: Solution | None = None):
     """Solve a scene — a :class:`~granulex.io.scene.Scene`, a bundled example's name or a path to
     a TOML scene — or a dimensionless :class:`~granulex.physics.problem.FlowProblem`; returns a
     :class:`~granulex.io.solution.Solution`.
@@ -41,6 +41,11 @@ def solve(scene_or_problem, n: int | None = None, rtol: float | None = None, tol
     solutions on n and n/2 — fourth order where the solution is smooth — with its error
     estimated from a third grid, n/4 (``rtol`` then applies to that estimate); walls,
     profiles and fields are extrapolated, the energy budget is that of the finest grid.
+    ``initial``, the solution of a neighbouring scene solved with the same model (a warm start,
+    as a sweep does), starts the coarsest grid's Newton iteration instead of the default first
+    guess — accepted only if Newton converges from it within a few iterations to a state that
+    passes every check of a solve, otherwise the scene is solved from the default first guess.
+    ``provenance["start"]`` says which: "fresh", "warm start from …" or why it was refused.
     """
     t0 = time.perf_counter()
     if isinstance(scene_or_problem, (str, os.PathLike)):
@@ -66,5 +71,30 @@ def solve(scene_or_problem, n: int | None = None, rtol: float | None = None, tol
     require_energy_sink(problem)
     cls = model_class(model or (options.model if options else DEFAULT_MODEL))
     grid = tuple(grid) if grid is not None else cls.default_grid(n, problem)
-    refined = solve_refined(problem, cls, grid, tol, max_iter, rtol, continuation, extrapolate)
-    return Solution.build(scene, refined, time.perf_counter() - t0, rtol)
+    start, refused = _warm_start(initial, cls)
+    refined = solve_refined(problem, cls, grid, tol, max_iter, rtol, continuation, extrapolate, start)
+    solution = Solution.build(scene, refined, time.perf_counter() - t0, rtol)
+    solution.provenance["start"] = _start_note(initial, refined, refused)
+    return solution
+
+
+def _warm_start(initial, cls) -> tuple:
+    """(the seed to start from or None, why ``initial`` cannot start this solve)."""
+    if initial is None:
+        return None, ""
+    if not isinstance(initial, Solution):
+        raise OptionError("initial", type(initial).__name__, "a Solution of an earlier solve (or None)")
+    if initial.provenance.get("model") != cls.name:
+        return None, f"it was solved with model {initial.provenance.get('model')!r}, this scene with {cls.name!r}"
+    if not initial.seed:
+        return None, "it carries no solver state"
+    return initial.seed, ""
+
+
+def _start_note(initial, refined, refused: str) -> str:
+    if initial is None:
+        return "fresh"
+    origin = initial.provenance.get("scene") or "the given solution"
+    if refined.start == "warm":
+        return f"warm start from {origin} ({refined.path[0]['warm_start_newton_iterations']} Newton iterations)"
+    return f"fresh: the warm start from {origin} was refused ({refused or refined.refused})"

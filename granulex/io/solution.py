@@ -145,6 +145,7 @@ class Solution:
     model_summary: dict = field(factory=dict)  # entries the model adds to summary.json
     extrapolated: bool = False  # Richardson-extrapolated profiles (solver.extrapolate)
     error_estimate_method: str = ""
+    seed: tuple = ()  # (grid, z) of the coarsest solve: what solve(initial=this) starts from (not written)
 
     @classmethod
     def build(cls, scene, refined, wall_time, rtol=None):
@@ -215,7 +216,7 @@ class Solution:
             provenance=provenance, fields_2d=extra if two_d else {}, profiles=profiles,
             effect_reports=_jsonable(out.get("effects", {})), rtol=rtol, tolerance_met=tolerance_met,
             coordinate=out.get("coordinate", "y_over_H"), model_summary=_jsonable(out.get("summary", {})),
-            extrapolated=refined.extrapolated, error_estimate_method=refined.estimate)
+            extrapolated=refined.extrapolated, error_estimate_method=refined.estimate, seed=refined.seed)
 
     def __repr__(self):
         return (f"Solution({self.title or 'untitled'!r}: {self.provenance.get('model', '')} on {self.n} intervals, "

@@ -7,8 +7,10 @@ or the strategy ``solver.continuation`` names. The first guess of a model is its
 by the solution of its :attr:`~granulex.models.base.DiscreteModel.warm_start` model and
 taken along its homotopies, unless Newton from the guess of its direct start (a simpler
 problem's solution) solves it first (:func:`first_guess`). :func:`solve_refined` doubles the grid
-until the Richardson estimate meets ``rtol``, and extrapolates on request. Nothing here
-knows a particular model or physics pack.
+until the Richardson estimate meets ``rtol``, and extrapolates on request; given the state of
+a neighbouring problem's solution (a sweep's warm start), it tries Newton from that state
+first (:func:`solve_warm`) and falls back to the default pipeline when the check fails.
+Nothing here knows a particular model or physics pack.
 """
 
 from __future__ import annotations
@@ -38,6 +40,13 @@ MAX_REFITS = 2  # solves of an extrapolated family again on grids refitted to it
 #: stays put (the offset δ leaves an error term ∝ δh in the extrapolation, which stays below
 #: its h³ terms)
 KINK_TOLERANCE = 1.0
+#: A warm start is accepted only if Newton converges from it within this many iterations (no
+#: restarts, no continuation), each iteration after the first cutting the residual by at least
+#: WARM_START_CONTRACTION: a state that close lies in the basin of the branch continued from the
+#: neighbour. Anything slower is given up at once (it costs two steps or so, not a solve) and
+#: solved from the default first guess instead.
+WARM_START_ITERATIONS = 8
+WARM_START_CONTRACTION = 0.5
 
 
 def model_class(name: str):
@@ -158,6 +167,32 @@ def solve_problem(problem, n, tol: float = 1e-10, max_iter: int = 60, guess=None
     return model, z, hist, path
 
 
+def solve_warm(problem, model_cls, grid: tuple, tol: float, start: tuple, continuation: str = "auto"):
+    """Newton alone, from ``start`` = (grid, z): the converged state of a neighbouring problem
+    with the same model (prolonged or restricted when its grid differs). Accepted only if Newton
+    converges within WARM_START_ITERATIONS, every step after the first cutting the residual by
+    WARM_START_CONTRACTION, and the state passes :func:`check_physical`, the contract of every
+    solve. A named strategy other than "auto" chooses its branch itself, so it
+    is never bypassed. Returns (what :func:`solve_problem` returns, "") or (None, why the start
+    was refused): the caller then solves from the default first guess."""
+    if continuation != "auto":
+        return None, f"solver.continuation = {continuation!r} chooses the branch itself"
+    model = model_cls(problem, *grid)
+    start_grid, z_start = tuple(start[0]), np.asarray(start[1])
+    try:
+        z0 = z_start.copy() if start_grid == grid else model.interpolate(z_start, model_cls(problem, *start_grid))
+    except (ValueError, IndexError) as err:  # another layout of unknowns (e.g. a gas's fields)
+        return None, f"its state does not fit this problem's unknowns ({err})"
+    if np.shape(z0) != np.shape(model.log_unknowns):
+        return None, f"its state has {np.size(z0)} unknowns, this problem {np.size(model.log_unknowns)}"
+    try:
+        z, hist = newton(model, z0, tol, WARM_START_ITERATIONS, contraction=WARM_START_CONTRACTION)
+        check_physical(model, z, hist)
+    except ConvergenceError as err:
+        return None, str(err)
+    return (model, z, hist, [{"warm_start_newton_iterations": len(hist) - 1}]), ""
+
+
 def check_physical(model, z, hist):
     """A converged state must be finite, keep 0 < ν < ν_max and close its energy budget."""
     f = model.fields(z)
@@ -188,6 +223,9 @@ class Refined:
     estimate: str
     coarse: tuple | None = None
     kinks: tuple = ()
+    seed: tuple = ()  # (grid, z) of the coarsest solve: where a neighbour's warm start begins
+    start: str = "fresh"  # how the coarsest solve started: "fresh" (the default first guess) or "warm"
+    refused: str = ""  # why a warm start offered was refused (then the start is "fresh")
 
     @property
     def extrapolated(self) -> bool:
@@ -195,12 +233,14 @@ class Refined:
 
 
 def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rtol: float | None,
-                  continuation: str = "auto", extrapolate: bool = False) -> Refined:
+                  continuation: str = "auto", extrapolate: bool = False, initial: tuple | None = None) -> Refined:
     """Solve on ``grid`` and on a grid twice as coarse (the strategy applied on the coarsest,
     whose solution starts the finer ones) for a Richardson estimate; with ``extrapolate``, also
     on a grid four times as coarse, and the solution is the Richardson extrapolation of the two
     finest, whose error the third estimates (granulex.solvers.richardson). With ``rtol``,
-    double the grid until the estimate meets it (at most MAX_INTERVALS).
+    double the grid until the estimate meets it (at most MAX_INTERVALS). ``initial`` = (grid,
+    z), a neighbouring problem's seed, starts the first solve if :func:`solve_warm` accepts it;
+    the finer grids start from the coarser ones as always.
 
     An extrapolated solution whose model has non-uniform grids, on a family whose coarsest
     grid has FIT_FROM intervals or more, is solved on grids with a node on each kink it
@@ -216,7 +256,11 @@ def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rt
     if extrapolate:  # grid sequencing: Newton from a first guess is cheapest and surest on a coarse grid
         while min(start) >= 2 * SEQUENCE_FROM and all(g % 2 == 0 for g in start):
             start = tuple(g // 2 for g in start)
-    first = solve_problem(problem, start, tol, max_iter, model_cls=model_cls, continuation=continuation)
+    first, refused = solve_warm(problem, model_cls, start, tol, initial, continuation) if initial else (None, "")
+    how = "fresh" if first is None else "warm"
+    if first is None:
+        first = solve_problem(problem, start, tol, max_iter, model_cls=model_cls, continuation=continuation)
+    seed = (first[0].grid, first[1])
     iterations = len(first[2]) - 1
     path = first[3]
     coarsest = tuple(g // factor for g in grid)
@@ -263,7 +307,8 @@ def solve_refined(problem, model_cls, grid: tuple, tol: float, max_iter: int, rt
         chain, grid = chain[-(levels - 1):], tuple(2 * g for g in grid)
     model, z, hist, fine_path = fine
     return Refined(model, z, hist, path + fine_path, err, iterations, estimate,
-                   coarse=chain[-2][:2] if extrapolate else None, kinks=kinks)
+                   coarse=chain[-2][:2] if extrapolate else None, kinks=kinks, seed=seed, start=how,
+                   refused=refused)
 
 
 def on_nodes(model, positions, grid: tuple) -> bool:

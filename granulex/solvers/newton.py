@@ -10,11 +10,14 @@ MAX_LOG_STEP = 1.0  # largest Newton change of ln T or ln P accepted in one step
 STAGNATION_WINDOW = 8  # iterations over which the residual must fall by 10%
 
 
-def newton(model, z, tol: float, max_iter: int):
+def newton(model, z, tol: float, max_iter: int, contraction: float | None = None):
     """Damped Newton with backtracking; returns (z, residual history) or raises.
 
     ``model`` provides ``residual(z)``, ``linearise(z)`` (a function solving J dz = rhs at z)
     and ``log_unknowns`` (mask of the unknowns that are logarithms, whose steps are limited).
+    With ``contraction``, every step after the first (which may be damped) must cut the largest
+    residual by that factor, as in Newton's basin of convergence (where a warm start must be),
+    or it raises at once.
     """
     R = model.residual(z)
     history = [float(np.max(np.abs(R)))]
@@ -44,6 +47,9 @@ def newton(model, z, tol: float, max_iter: int):
                 raise ConvergenceError("the line search found no decrease", history, last_iterate=z)
         z, R = trial, Rt
         history.append(float(np.max(np.abs(R))))
+        if contraction is not None and len(history) > 2 and not history[-1] <= max(contraction * history[-2], tol):
+            raise ConvergenceError(f"a Newton step cut the residual only from {history[-2]:.2e} to {history[-1]:.2e}",
+                                   history, last_iterate=z)
         if len(history) > STAGNATION_WINDOW and history[-1] > 0.9 * history[-1 - STAGNATION_WINDOW]:
             # damped steps creeping along a valley of |R|: hand over to continuation early
             raise ConvergenceError("Newton stagnated", history, last_iterate=z)

@@ -398,18 +398,18 @@ def _cell(value) -> str:
 
 
 def run_matrix(name: str, controls: list[dict] | None = None, *, out, executor: str = "processes",
-               workers: int | None = None, scheduler: str | None = None) -> Matrix:
+               workers: int | None = None, scheduler: str | None = None, warm_start: bool = False) -> Matrix:
     """The test matrix ``name`` ("viscous-dissipation" or "viscous-drag") for the control rows (default: the
     experiment's grid): the cell solved at every row through ``executor`` (see
-    :func:`~granulex.apps.sweep.sweep`), checkpointed in ``out``/cases (the same run on the
-    same directory resumes), the table computed from the solutions."""
+    :func:`~granulex.apps.sweep.sweep`, also for ``warm_start``), checkpointed in ``out``/cases
+    (the same run on the same directory resumes), the table computed from the solutions."""
     experiment = EXPERIMENTS[name]
     cell = Cell.load(experiment.scene)
     controls = controls if controls is not None else default_controls(experiment)
     changes = paired_changes(experiment.case, cell, controls)
     cases_dir = Path(out) / "cases"
     result = sweep(cell.table, changes, paired=True, executor=executor, workers=workers, scheduler=scheduler,
-                   checkpoint=cases_dir)
+                   checkpoint=cases_dir, warm_start=warm_start)
     result.write(cases_dir)
     note(f"{len(result.solved)} of {len(result)} solves of the cell converged")
     return Matrix(experiment, tuple(experiment.row(cell, row, case) for row, case in zip(controls, result)))
