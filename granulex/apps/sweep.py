@@ -34,8 +34,8 @@ sweep.csv) says which. The neighbour is fixed by the sweep's values, not by whic
 first: a case waits for its neighbour, so every executor, worker count and resumed checkpoint
 gives the same starts and the same numbers. Off by default because a warm start follows the
 branch of its neighbour where the fresh solve may find another: in the Appendix E matrix E.1
-nine of 60 rows (ν̄ = 0.3-0.4, St ≥ 300) continue the loose branch of ν̄ = 0.2 where the
-default first guess finds a nearly jammed one (docs/scenes.md, "Warm starts").
+ten of 60 rows (ν̄ = 0.3-0.4, St ≥ 300) continue the loose branch of ν̄ = 0.2 where the
+default first guess finds one with a nearly jammed layer (docs/scenes.md, "Warm starts").
 """
 
 from __future__ import annotations
@@ -287,9 +287,18 @@ def neighbours(combos: list) -> list:
     """For each case, the earlier case it warm-starts from (None for the first): the one whose
     swept values differ from its own in the fewest keys, the latest of those. Along one key
     that is the previous value; in a grid, the previous value of the fastest key that changed."""
+    if not combos:
+        return []
+    codes = []  # each key's values coded by their repr (a value may be a list)
+    for column in zip(*combos):
+        texts = [repr(v) for v in column]
+        number = {text: i for i, text in enumerate(dict.fromkeys(texts))}
+        codes.append([number[text] for text in texts])
+    codes = np.array(codes).T
     out = [None]
     for k in range(1, len(combos)):
-        out.append(min(range(k), key=lambda j: (sum(a != b for a, b in zip(combos[j], combos[k])), k - j)))
+        differ = np.count_nonzero(codes[:k] != codes[k], axis=1)
+        out.append(int(np.flatnonzero(differ == differ.min())[-1]))
     return out
 
 
@@ -383,11 +392,10 @@ def _run_serial(solve_case, pending, starts):
         yield solve_case(index, parameters, starts.initial(index))
 
 
-def _ready(waiting: list, starts) -> list:
-    """The waiting cases whose start is known, taken off ``waiting``."""
-    ready = [args for args in waiting if starts.ready(args[0])]
-    waiting[:] = [args for args in waiting if args not in ready]
-    return ready
+def _ready(waiting: dict, starts) -> list:
+    """The waiting cases ({index: args}) whose start is known, taken off ``waiting``, in order."""
+    ready = [index for index in waiting if starts.ready(index)]
+    return [waiting.pop(index) for index in ready]
 
 
 def _run_processes(workers, solve_case, pending, starts):
@@ -413,7 +421,7 @@ def _pooled(workers, solve_case, pending, starts):
     methods = multiprocessing.get_all_start_methods()
     pool = ProcessPoolExecutor(max_workers=workers,
                                mp_context=multiprocessing.get_context("fork" if "fork" in methods else None))
-    waiting, futures, broken = list(pending), {}, False
+    waiting, futures, broken = {args[0]: args for args in pending}, {}, False
     try:
         while futures or (waiting and not broken):
             if not broken:
@@ -422,7 +430,7 @@ def _pooled(workers, solve_case, pending, starts):
                         futures[pool.submit(solve_case, *args, starts.initial(args[0]))] = args
                     except BrokenProcessPool:
                         broken = True
-                        waiting.append(args)
+                        waiting[args[0]] = args
             if not futures:
                 break
             done, _ = wait(futures, return_when=FIRST_COMPLETED)
@@ -435,7 +443,7 @@ def _pooled(workers, solve_case, pending, starts):
                     yield None, args
                 except Exception as err:  # the case's result could not come back (e.g. it does not pickle)
                     yield Case(*args, error=_crash(err, "was lost:")), args
-        for args in waiting:
+        for args in waiting.values():
             yield None, args
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
@@ -452,7 +460,7 @@ def _run_dask(distributed, scheduler, workers, solve_case, pending, starts):
     except OSError as err:
         raise OptionError("scheduler", scheduler, f"the address of a running Dask scheduler ({err})") from None
     try:
-        waiting, futures = list(pending), {}
+        waiting, futures = {args[0]: args for args in pending}, {}
         finished = distributed.as_completed()
 
         def submit_ready():

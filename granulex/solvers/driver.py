@@ -41,12 +41,12 @@ MAX_REFITS = 2  # solves of an extrapolated family again on grids refitted to it
 #: its h³ terms)
 KINK_TOLERANCE = 1.0
 #: A warm start is accepted only if Newton converges from it within this many iterations (no
-#: restarts, no continuation), each iteration after the first cutting the residual by at least
-#: WARM_START_CONTRACTION: a state that close lies in the basin of the branch continued from the
-#: neighbour. Anything slower is given up at once (it costs two steps or so, not a solve) and
-#: solved from the default first guess instead.
+#: restarts, no continuation): a state that close lies in the basin of the branch continued from
+#: the neighbour. Each iteration must cut the residual to WARM_START_CONTRACTION of the last or
+#: the start is given up at once, so a hopeless one costs one Newton step, not eight; anything
+#: refused is solved from the default first guess instead.
 WARM_START_ITERATIONS = 8
-WARM_START_CONTRACTION = 0.5
+WARM_START_CONTRACTION = 0.8
 
 
 def model_class(name: str):
@@ -170,8 +170,8 @@ def solve_problem(problem, n, tol: float = 1e-10, max_iter: int = 60, guess=None
 def solve_warm(problem, model_cls, grid: tuple, tol: float, start: tuple, continuation: str = "auto"):
     """Newton alone, from ``start`` = (grid, z): the converged state of a neighbouring problem
     with the same model (prolonged or restricted when its grid differs). Accepted only if Newton
-    converges within WARM_START_ITERATIONS, every step after the first cutting the residual by
-    WARM_START_CONTRACTION, and the state passes :func:`check_physical`, the contract of every
+    converges within WARM_START_ITERATIONS, every step cutting the residual to
+    WARM_START_CONTRACTION of the last, and the state passes :func:`check_physical`, the contract of every
     solve. A named strategy other than "auto" chooses its branch itself, so it
     is never bypassed. Returns (what :func:`solve_problem` returns, "") or (None, why the start
     was refused): the caller then solves from the default first guess."""

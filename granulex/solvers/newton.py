@@ -15,9 +15,8 @@ def newton(model, z, tol: float, max_iter: int, contraction: float | None = None
 
     ``model`` provides ``residual(z)``, ``linearise(z)`` (a function solving J dz = rhs at z)
     and ``log_unknowns`` (mask of the unknowns that are logarithms, whose steps are limited).
-    With ``contraction``, every step after the first (which may be damped) must cut the largest
-    residual by that factor, as in Newton's basin of convergence (where a warm start must be),
-    or it raises at once.
+    With ``contraction``, every step must cut the largest residual to that fraction of the last,
+    as in Newton's basin of convergence (where a warm start must be), or it raises at once.
     """
     R = model.residual(z)
     history = [float(np.max(np.abs(R)))]
@@ -47,7 +46,7 @@ def newton(model, z, tol: float, max_iter: int, contraction: float | None = None
                 raise ConvergenceError("the line search found no decrease", history, last_iterate=z)
         z, R = trial, Rt
         history.append(float(np.max(np.abs(R))))
-        if contraction is not None and len(history) > 2 and not history[-1] <= max(contraction * history[-2], tol):
+        if contraction is not None and not history[-1] <= max(contraction * history[-2], tol):
             raise ConvergenceError(f"a Newton step cut the residual only from {history[-2]:.2e} to {history[-1]:.2e}",
                                    history, last_iterate=z)
         if len(history) > STAGNATION_WINDOW and history[-1] > 0.9 * history[-1 - STAGNATION_WINDOW]:

@@ -13,9 +13,9 @@ from granulex.apps.sweep import neighbours
 from granulex.core.errors import OptionError
 from granulex.solvers import driver
 
-# steps a sweep would take: ν̄ = 0.1 -> 0.3 changes T by more than e (damped Newton steps): refused
+# steps a sweep would take (ν̄ = 0.1 -> 0.5 is too far: test below)
 GRID = {"flow.mean_volume_fraction": [0.1, 0.15, 0.2], "particles.restitution": [0.9, 0.95]}
-LOADINGS = {"flow.mean_volume_fraction": [0.1, 0.3, 0.7, 0.2]}  # 0.7 > ν_c fails: case 3 starts from case 1
+LOADINGS = {"flow.mean_volume_fraction": [0.1, 0.15, 0.7, 0.2]}  # 0.7 > ν_c fails: case 3 starts from case 1
 
 
 def _max_difference(a, b):
@@ -62,8 +62,8 @@ def test_a_warm_start_that_newton_cannot_finish_in_a_few_iterations_falls_back_a
         assert _max_difference(refused[k].solution, fresh[k].solution) == 0.0  # the fresh solve itself
 
 
-def test_a_warm_start_too_far_for_newton_to_contract_is_refused_after_two_steps():
-    changes = {"flow.mean_volume_fraction": [0.1, 0.3]}  # T changes by more than a factor e: damped steps
+def test_a_warm_start_too_far_for_newton_to_contract_is_refused_after_one_step():
+    changes = {"flow.mean_volume_fraction": [0.1, 0.5]}  # T changes by far more than a factor e: damped steps
     fresh = granulex.sweep("symmetric_couette", changes, executor="serial", n=32)
     warm = granulex.sweep("symmetric_couette", changes, executor="serial", warm_start=True, n=32)
     assert warm[1].solution.provenance["start"].startswith(
