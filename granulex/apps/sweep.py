@@ -241,8 +241,10 @@ def _sweep(table, source, changes, paired, executor, workers, scheduler, checkpo
     if not isinstance(warm_start, bool):
         raise OptionError("warm_start", warm_start, "True or False (start each case from its neighbour's solution)")
     executor = "dask" if scheduler is not None and executor == "processes" else executor
-    store = _Checkpoint(checkpoint, dict(source=source, table=table, changes=changes, paired=paired,
-                                         warm_start=warm_start, solve=solve_kwargs)) if checkpoint is not None else None
+    # warm_start is recorded only when on, so that a checkpoint written before it existed resumes
+    definition = dict(source=source, table=table, changes=changes, paired=paired, solve=solve_kwargs,
+                      **({"warm_start": True} if warm_start else {}))
+    store = _Checkpoint(checkpoint, definition) if checkpoint is not None else None
     cases = store.finished(len(combos)) if store else {}
     pending = [(k, dict(zip(keys, combo))) for k, combo in enumerate(combos) if k not in cases]
     run = _executor(executor, workers, scheduler, len(pending))
@@ -303,7 +305,7 @@ def neighbours(combos: list) -> list:
 
 
 class _Starts:
-    """Which finished case's solution each case starts from: its neighour's, or when that did
+    """Which finished case's solution each case starts from: its neighbour's, or when that did
     not solve, its neighbour's start, and so on (None: the default first guess). ``cases``
     are the finished cases by index, filled in as they finish."""
 
@@ -503,7 +505,8 @@ class _Checkpoint:
             if saved.get("granulex") != __version__:
                 raise OptionError("checkpoint", str(directory), f"a checkpoint of granulex {__version__} (it was "
                                                                 f"written by granulex {saved.get('granulex')})")
-            differ = [k for k in now["sweep"] if saved["sweep"].get(k) != now["sweep"][k]]
+            keys = {**saved["sweep"], **now["sweep"]}
+            differ = [k for k in keys if saved["sweep"].get(k) != now["sweep"].get(k)]
             if differ:
                 raise OptionError("checkpoint", str(directory), "a directory holding this sweep's checkpoint (it "
                                                                 f"holds a sweep that differs in {', '.join(differ)})")

@@ -3,6 +3,8 @@ case starts from its neighbour's solution when Newton converges from it in a few
 iterations, and the result is the fresh solve's to far below the discretisation error;
 otherwise it falls back to the fresh solve and says so."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -121,6 +123,10 @@ def test_a_resumed_warm_sweep_gives_exactly_the_uninterrupted_cases(tmp_path):
         assert _max_difference(a.solution, b.solution) == 0.0  # bit for bit
     with pytest.raises(OptionError, match="differs in warm_start"):  # the setting is the checkpoint's own
         granulex.sweep("symmetric_couette", GRID, checkpoint=tmp_path, n=32)
+    assert json.loads((tmp_path / "sweep-definition.json").read_text())["sweep"]["warm_start"] is True
+    # a fresh sweep's definition is as before warm starts existed: its older checkpoints resume
+    granulex.sweep("symmetric_couette", LOADINGS, executor="serial", checkpoint=tmp_path / "fresh", n=16)
+    assert "warm_start" not in json.loads((tmp_path / "fresh" / "sweep-definition.json").read_text())["sweep"]
 
 
 def test_every_executor_gives_the_same_warm_started_numbers():
