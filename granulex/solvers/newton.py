@@ -47,8 +47,8 @@ def newton(model, z, tol: float, max_iter: int, contraction: float | None = None
         z, R = trial, Rt
         history.append(float(np.max(np.abs(R))))
         if contraction is not None and not history[-1] <= max(contraction * history[-2], tol):
-            raise ConvergenceError(f"a Newton step cut the residual only from {history[-2]:.2e} to {history[-1]:.2e}",
-                                   history, last_iterate=z)
+            raise ConvergenceError(f"a Newton step took the residual from {history[-2]:.2e} to {history[-1]:.2e}, "
+                                   f"not below {contraction:g} of it", history, last_iterate=z)
         if len(history) > STAGNATION_WINDOW and history[-1] > 0.9 * history[-1 - STAGNATION_WINDOW]:
             # damped steps creeping along a valley of |R|: hand over to continuation early
             raise ConvergenceError("Newton stagnated", history, last_iterate=z)

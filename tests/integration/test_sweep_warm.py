@@ -51,6 +51,15 @@ def test_warm_and_fresh_sweeps_agree_far_below_the_discretisation_error():
         assert w.row()["start"] == start
 
 
+def test_a_neighbour_on_another_grid_is_prolonged():
+    changes = {"solver.points": [32, 64]}  # case 1 starts from case 0's 16 intervals, prolonged to 32
+    fresh = granulex.sweep("symmetric_couette", changes, executor="serial")
+    warm = granulex.sweep("symmetric_couette", changes, executor="serial", warm_start=True)
+    assert warm[1].solution.n == 64
+    assert warm[1].solution.provenance["start"].startswith("warm start from example:symmetric_couette case 0 (")
+    assert _max_difference(warm[1].solution, fresh[1].solution) < 1e-9
+
+
 def test_a_warm_start_that_newton_cannot_finish_in_a_few_iterations_falls_back_and_says_so(monkeypatch):
     fresh = granulex.sweep("symmetric_couette", LOADINGS, executor="serial", n=32)
     monkeypatch.setattr(driver, "WARM_START_ITERATIONS", 1)  # no neighbour is one Newton step away
@@ -69,8 +78,9 @@ def test_a_warm_start_too_far_for_newton_to_contract_is_refused_after_one_step()
     fresh = granulex.sweep("symmetric_couette", changes, executor="serial", n=32)
     warm = granulex.sweep("symmetric_couette", changes, executor="serial", warm_start=True, n=32)
     assert warm[1].solution.provenance["start"].startswith(
-        "fresh: the warm start from example:symmetric_couette case 0 was refused (a Newton step cut the residual "
-        "only from ")
+        "fresh: the warm start from example:symmetric_couette case 0 was refused (a Newton step took the residual "
+        "from ")
+    assert "not below 0.8 of it" in warm[1].solution.provenance["start"]
     assert _max_difference(warm[1].solution, fresh[1].solution) == 0.0
 
 
