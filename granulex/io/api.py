@@ -71,8 +71,8 @@ def solve(scene_or_problem, n: int | None = None, rtol: float | None = None, tol
     require_energy_sink(problem)
     cls = model_class(model or (options.model if options else DEFAULT_MODEL))
     grid = tuple(grid) if grid is not None else cls.default_grid(n, problem)
-    start, refused = _warm_start(initial, cls)
-    refined = solve_refined(problem, cls, grid, tol, max_iter, rtol, continuation, extrapolate, start)
+    seed, refused = _warm_start(initial, cls)
+    refined = solve_refined(problem, cls, grid, tol, max_iter, rtol, continuation, extrapolate, initial=seed)
     solution = Solution.build(scene, refined, time.perf_counter() - t0, rtol)
     solution.provenance["start"] = _start_note(initial, refined, refused)
     return solution

@@ -51,6 +51,18 @@ def test_warm_and_fresh_sweeps_agree_far_below_the_discretisation_error():
         assert w.row()["start"] == start
 
 
+def test_an_extrapolated_warm_sweep_on_kink_fitted_grids_agrees_with_the_fresh_one():
+    # the channel crosses the g0 kink and the side-wall switches: its family of grids is fitted
+    # to the kinks (64 intervals on the coarsest); the warm start seeds only the first solve
+    changes = {"flow.mean_volume_fraction": [0.3, 0.311]}
+    fresh = granulex.sweep("rectilinear_fig3_2", changes, executor="serial", extrapolate=True, n=256)
+    warm = granulex.sweep("rectilinear_fig3_2", changes, executor="serial", warm_start=True, extrapolate=True, n=256)
+    assert warm[1].solution.provenance["start"].startswith("warm start from example:rectilinear_fig3_2 case 0 (")
+    assert warm[1].solution.error_estimate_method == fresh[1].solution.error_estimate_method
+    assert _max_difference(warm[1].solution, fresh[1].solution) < 1e-9  # against an estimated error of ~7e-8
+    assert max(fresh[1].solution.error_estimate.values()) > 1e-8
+
+
 def test_a_neighbour_on_another_grid_is_prolonged():
     changes = {"solver.points": [32, 64]}  # case 1 starts from case 0's 16 intervals, prolonged to 32
     fresh = granulex.sweep("symmetric_couette", changes, executor="serial")
