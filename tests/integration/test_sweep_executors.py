@@ -133,8 +133,11 @@ def test_an_unreadable_case_file_is_computed_again(tmp_path, capsys):
 
 
 # ------------------------------------------------------------------ the command line, killed and resumed
-SLOW_CASES = ["--set", "flow.mean_volume_fraction=0.10,0.15,0.20,0.25,0.30,0.35,0.40,0.45", "--points", "1024",
+SLOW_CASES = ["--set", "flow.mean_volume_fraction=0.10,0.15,0.20,0.25,0.30,0.35,0.40,0.45", "--points", "2048",
               "--executor", "serial"]
+# the cases must last long enough to be interrupted halfway on a loaded machine (the compiled kernels
+# solve one in ~30 ms): the Python residual, ~0.25 s a case
+SLOW_KERNELS = {**os.environ, "GRANULEX_KERNELS": "python"}
 
 
 def _default_sigint():  # a background shell may start us with SIGINT ignored; Ctrl-C must reach the sweep
@@ -144,7 +147,7 @@ def _default_sigint():  # a background shell may start us with SIGINT ignored; C
 def _start(out):
     return subprocess.Popen([sys.executable, "-m", "granulex", "sweep", "symmetric_couette", *SLOW_CASES,
                              "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=_default_sigint)
+                            preexec_fn=_default_sigint, env=SLOW_KERNELS)
 
 
 def _wait_for_cases(out, k, proc, timeout=120):
@@ -158,7 +161,7 @@ def _wait_for_cases(out, k, proc, timeout=120):
     raise AssertionError(f"no {k} cases within {timeout} s")
 
 
-def test_a_killed_sweep_resumes_computing_only_the_missing_cases(tmp_path):
+def test_a_killed_sweep_resumes_computing_only_the_missing_cases(tmp_path, monkeypatch):
     out = tmp_path / "sweep"
     proc = _start(out)
     _wait_for_cases(out, 2, proc)
@@ -167,7 +170,7 @@ def test_a_killed_sweep_resumes_computing_only_the_missing_cases(tmp_path):
     finished = {p.name: p.read_bytes() for p in (out / "checkpoint").glob("case_*.pkl")}
     assert 2 <= len(finished) < 8 and not list((out / "checkpoint").glob("*.part"))
     resumed = subprocess.run([sys.executable, "-m", "granulex", "sweep", "--resume", str(out)], capture_output=True,
-                             text=True, timeout=300)
+                             text=True, timeout=300, env=SLOW_KERNELS)
     assert resumed.returncode == 0, resumed.stderr
     assert f"{len(finished)} of 8 cases finished, {8 - len(finished)} to compute" in resumed.stderr
     assert resumed.stderr.count("sweep [") == 8 - len(finished)  # the finished cases were not solved again
@@ -175,8 +178,9 @@ def test_a_killed_sweep_resumes_computing_only_the_missing_cases(tmp_path):
         assert (out / "checkpoint" / name).read_bytes() == data
     rows = list(csv.DictReader(open(out / "sweep.csv")))
     assert [r["status"] for r in rows] == ["solved"] * 8
+    monkeypatch.setenv("GRANULEX_KERNELS", "python")  # the same arithmetic as the interrupted sweep's
     fresh = granulex.sweep("symmetric_couette", {"flow.mean_volume_fraction": [0.10, 0.15, 0.20, 0.25, 0.30, 0.35,
-                                                                               0.40, 0.45]}, executor="serial", n=1024)
+                                                                               0.40, 0.45]}, executor="serial", n=2048)
     for row, case in zip(rows, fresh):  # as if never interrupted
         assert float(row["sqrtT_over_U_max"]) == pytest.approx(float(np.max(case.solution.sqrtT_over_U)), rel=1e-12)
     assert sorted(p.name for p in out.iterdir() if p.name.startswith("case_")) == [f"case_{k}" for k in range(8)]
