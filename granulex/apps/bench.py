@@ -35,7 +35,7 @@ import numpy as np
 from ..io.api import solve
 from ..io.convert import problem_from_scene
 from ..io.scene import load_scene
-from ..solvers.richardson import profile_at
+from ..models.fv_ops import cubic_interpolation
 from .progress import note, steps
 
 FIELDS = ("u", "w", "nu")
@@ -132,7 +132,7 @@ def error_1d(x, fields, ref) -> float:
     cubics that stop at its nodes on kinks (exact where the nodes coincide; linear interpolation
     of an n = 8192 reference would err by ~1e-9 between its nodes)."""
     xr, fr, on_kinks = ref
-    return float(max(np.max(np.abs(np.asarray(fields[k]) - profile_at(x, xr, fr[k], on_kinks))) for k in FIELDS))
+    return float(max(np.max(np.abs(np.asarray(fields[k]) - cubic_interpolation(x, xr, fr[k], on_kinks))) for k in FIELDS))
 
 
 def error_2d(grid, fields, ref) -> float:

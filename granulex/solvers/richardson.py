@@ -180,30 +180,3 @@ def extrapolation_error(finest: tuple, middle: tuple, coarsest: tuple, kinks=(),
            + (f"as the undivided difference of the two extrapolations (the solution crosses a kink: {'; '.join(kinks)})"
               if erratic else f"as the difference of the two extrapolations / {divisor:g}"))
     return est, how
-
-
-def profile_at(x, nodes, values, breaks=()):
-    """A nodal profile (``values`` at the increasing ``nodes``) at the points ``x``: exact at
-    the nodes, cubic (the four nearest nodes) between them, never across the nodes listed in
-    ``breaks`` (indices of nodes on kinks, where the profile is smooth on each side only; one-
-    sided near them and near the ends). For comparing solutions on grids that do not nest,
-    e.g. with a reference fitted to its kinks."""
-    nodes, values, x = np.asarray(nodes, dtype=float), np.asarray(values, dtype=float), np.asarray(x, dtype=float)
-    last = len(nodes) - 1
-    j = np.clip(np.searchsorted(nodes, x, side="right") - 1, 0, last - 1)  # x in [nodes[j], nodes[j + 1]]
-    edges = np.array([0, *sorted(breaks), last])
-    seg = np.clip(np.searchsorted(edges, j, side="right") - 1, 0, len(edges) - 2)
-    a, b = edges[seg], edges[seg + 1]
-    lo = np.clip(np.minimum(j - 1, b - 3), a, None)
-    stencil = lo[:, None] + np.arange(4)
-    valid = stencil <= b[:, None]  # a segment of fewer than four nodes: what it has
-    xs = nodes[np.minimum(stencil, last)]
-    out = np.zeros_like(x)
-    for p in range(4):
-        weight = valid[:, p].astype(float)
-        for q in range(4):
-            if q != p:
-                use = valid[:, p] & valid[:, q]
-                weight *= np.where(use, (x - xs[:, q]) / np.where(use, xs[:, p] - xs[:, q], 1.0), 1.0)
-        out += weight * values[np.minimum(stencil[:, p], last)]
-    return out

@@ -7,8 +7,8 @@ import pytest
 import granulex
 from granulex.core.errors import OptionError
 from granulex.io.convert import problem_from_scene
+from granulex.models.fv_ops import cubic_interpolation
 from granulex.solvers.driver import FIT_FROM, model_class, solve_problem, solve_refined
-from granulex.solvers.richardson import profile_at
 from tests.conftest import assert_scene_error, example_dict, scene_from
 
 
@@ -35,7 +35,7 @@ def references():
 def true_error(sol, reference) -> float:
     """Against the reference, cubic between its nodes and never across its nodes on kinks."""
     _, x, ref, on_kinks = reference
-    return max(float(np.max(np.abs(v - profile_at(sol.y_over_H, x, ref[k], on_kinks)))) for k, v in _profiles(sol).items())
+    return max(float(np.max(np.abs(v - cubic_interpolation(sol.y_over_H, x, ref[k], on_kinks)))) for k, v in _profiles(sol).items())
 
 
 def test_the_extrapolated_solution_converges_faster_than_second_order(references):

@@ -9,8 +9,8 @@ import pytest
 
 import granulex
 from granulex.io.convert import problem_from_scene
+from granulex.models.fv_ops import cubic_interpolation
 from granulex.solvers.driver import FIT_FROM, KINK_TOLERANCE, model_class
-from granulex.solvers.richardson import profile_at
 
 SCENES = ("couette_fig3_5", "rectilinear_fig3_2")  # g₀ and four side-wall switches; two saturations 0.002 H apart
 NS = (256, 512, 1024, 2048)
@@ -38,7 +38,7 @@ def references():
 
 def true_error(sol, ref) -> float:
     nodes, on_kinks = ref.y_over_H, _on_kinks(ref)
-    return max(float(np.max(np.abs(v - profile_at(sol.y_over_H, nodes, _profiles(ref)[k], on_kinks))))
+    return max(float(np.max(np.abs(v - cubic_interpolation(sol.y_over_H, nodes, _profiles(ref)[k], on_kinks))))
                for k, v in _profiles(sol).items())
 
 

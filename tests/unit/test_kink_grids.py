@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from granulex.models.fv1d import MIN_SEGMENT, fitted_nodes, segment_counts
-from granulex.solvers.richardson import extrapolate_array, profile_at, upsample
+from granulex.models.fv_ops import cubic_interpolation
+from granulex.solvers.richardson import extrapolate_array, upsample
 
 H = 7.0
 
@@ -84,8 +85,8 @@ def test_a_profile_is_interpolated_to_fourth_order_without_crossing_its_kink():
         k = int(np.argmin(np.abs(nodes - at)))
         x = np.random.default_rng(0).uniform(0.0, 1.0, 500)
         f = _kinked(nodes, at)
-        got = profile_at(x, nodes, f, [k] if breaks else [])
-        assert np.array_equal(profile_at(nodes, nodes, f, [k]), f)  # exact at the nodes
+        got = cubic_interpolation(x, nodes, f, [k] if breaks else [])
+        assert np.array_equal(cubic_interpolation(nodes, nodes, f, [k]), f)  # exact at the nodes
         return float(np.max(np.abs(got - _kinked(x, at))))
 
     e = [error(n, True) for n in (16, 32, 64)]
