@@ -216,10 +216,8 @@ class DiscreteModel(abc.ABC):
         is a kink — here the radial distribution's kinks ν = ν_k, as P/(ρ_sT)(ν) − P/(ρ_sT)(ν_k)
         where the problem has a transport closure: ν itself has a jump in slope at ν_k, P/T
         is smooth there, so its roots interpolate to second order between nodes."""
-        closures = self.problem.closures
-        rd = closures.get("radial_distribution")
-        level = ((lambda nu: closures["transport"].pressure(nu, rd.G(nu))) if "transport" in closures
-                 else (lambda nu: nu))
+        rd = self.problem.closures.get("radial_distribution")
+        level = self._pressure_over_temperature() or (lambda nu: nu)
         return [(f"g₀ '{rd.name}' changes form at ν = {value:g}", level(fields["nu"]) - level(value))
                 for value in getattr(rd, "kinks", ())]
 
@@ -229,12 +227,19 @@ class DiscreteModel(abc.ABC):
         a node on the kink extrapolates g (granulex.solvers.richardson.extrapolate_array).
         Here ν, through P/(ρ_sT)(ν) of the transport closure (and the equation of state
         inverted, in C where compiled), where the radial distribution has kinks."""
-        closures = self.problem.closures
-        rd = closures.get("radial_distribution")
-        if not getattr(rd, "kinks", ()) or "transport" not in closures:
+        level = self._pressure_over_temperature()
+        if not getattr(self.problem.closures.get("radial_distribution"), "kinks", ()) or level is None:
             return {}
-        return {"nu": (lambda nu: closures["transport"].pressure(nu, rd.G(nu)),
-                       lambda p_over_T: volume_fraction(self.problem, p_over_T))}
+        return {"nu": (level, lambda p_over_T: volume_fraction(self.problem, p_over_T))}
+
+    def _pressure_over_temperature(self):
+        """ν ↦ P/(ρ_sT) of the problem's transport closure with its radial distribution (smooth
+        across g₀'s kinks), or None without a transport closure."""
+        closures = self.problem.closures
+        if "transport" not in closures:
+            return None
+        rd = closures.get("radial_distribution")
+        return lambda nu: closures["transport"].pressure(nu, rd.G(nu))
 
     def kink_positions(self, fields) -> list[float]:
         """Coordinates of the kinks the nodal ``fields`` cross, for a grid fitted to them;
