@@ -328,15 +328,13 @@ def refit_family(problem, family: list, grid: tuple, tol: float, max_iter: int, 
     the Newton iterations of the new solves). With ``refits`` = 1 the refitted family is not
     checked again (the positions returned are those it was fitted to)."""
     iterations = 0
-    for k in range(refits + 1):
+    for _ in range(refits):
         positions = family[-1][0].kink_positions(extrapolate_fields(family[-1][:2], family[-2][:2]))
         refit = fit_kinks(problem, family, positions, grid, tol, max_iter)
         if refit is None:
             break
         family, more = refit
         iterations += more
-        if k + 1 == refits:
-            break
     return family, positions, iterations
 
 
