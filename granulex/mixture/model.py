@@ -366,8 +366,7 @@ class BinaryMixture1D(FV1DModel):
         def unknowns(log_ratio):  # ν_A/ν_B = exp(log_ratio) at the seed's ν, and I_i(x) (3.55)
             nu_A = nu / (1.0 + np.exp(-log_ratio))
             species = (nu_A, nu - nu_A)
-            integrals = [np.concatenate([[0.0], np.cumsum(0.5 * self.h * (g[1:] + g[:-1]))])
-                         for g in (nu_A * weight, (nu - nu_A) * weight)]
+            integrals = [self.cumulative_integral(g) for g in (nu_A * weight, (nu - nu_A) * weight)]
             return self.pack(u, lnT, *np.log(species), *integrals), integrals[0][-1]
 
         # the composition of the seed's u, T and ν by (3.51)-(3.52) (or 3.60), integrated across

@@ -176,8 +176,11 @@ class FV1DModel(DiscreteModel):
         """(1/(R̄H)) ∫₀ˣ r dx at the nodes (trapezoid; x/H in a channel): I(x)/ν of a uniform ν,
         the weight of the mean-loading constraint (3.29)/(3.34)."""
         pb = self.problem
-        weight = self.r / (pb.R_bar * pb.H)
-        return np.concatenate([[0.0], np.cumsum(0.5 * self.h * (weight[1:] + weight[:-1]))])
+        return self.cumulative_integral(self.r / (pb.R_bar * pb.H))
+
+    def cumulative_integral(self, g):
+        """∫₀ˣ g dx at the nodes, by the trapezoid rule on the grid's intervals."""
+        return np.concatenate([[0.0], np.cumsum(0.5 * self.h * (g[1:] + g[:-1]))])
 
     @cached_property
     def planes(self) -> ImposedPlanes:

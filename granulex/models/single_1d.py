@@ -191,7 +191,7 @@ class SingleSpecies1D(FV1DModel):
         if pb.metric == "cylindrical":
             # the centripetal pressure rise dP/dr = ρu²/r (3.31) can be many times P
             dP = nu * u**2 / self.r
-            P = P0 + np.concatenate([[0.0], np.cumsum(0.5 * self.h * (dP[1:] + dP[:-1]))])
+            P = P0 + self.cumulative_integral(dP)
             lnP = np.log(P * P0 / np.mean(P))
         I = self.volume_integral_of_unity() * nu
         base = dict(u=u, lnT=lnT, lnP=lnP, I=I)
